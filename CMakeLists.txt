@@ -1,0 +1,27 @@
+cmake_minimum_required(VERSION 3.18)
+project(tfgen VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+option(TFGEN_BUILD_TESTS "Build the tests" ON)
+option(TFGEN_BUILD_BENCH "Build the benchmarks" ON)
+
+add_subdirectory(codegen)
+if(TFGEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TFGEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

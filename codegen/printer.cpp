@@ -1,0 +1,152 @@
+#include "printer.hpp"
+
+#include <cln/float.h>
+#include <cln/rational.h>
+#include <cln/real.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace tfgen {
+
+std::string local_name(const std::string& slot) {
+  if (slot == "gamma") return "gamma_rho";  // avoid the libm function gamma()
+  std::string s;
+  for (char c : slot) {
+    if (c == '[') s += '_';
+    else if (c != ']') s += c;
+  }
+  return s;
+}
+
+std::string literal(const Rational& r, const ScalarStyle& style) {
+  std::string s;
+  if (style.type == "float") {
+    const float f = cln::float_approx(r);
+    s = fmt::format("{}", f);
+  } else {
+    const double d = cln::double_approx(r);
+    s = fmt::format("{}", d);
+  }
+  if (s.find_first_of(".en") == std::string::npos) s += ".0";
+  return s + style.literal_suffix;
+}
+
+namespace {
+
+class Printer {
+ public:
+  Printer(const Program& p, const Layout& L, const ScalarStyle& s) : p_(p), L_(L), s_(s) {}
+
+  std::string expr(NodeId id, bool as_factor = false) {
+    if (auto it = p_.temp_of.find(id); it != p_.temp_of.end()) return "t" + std::to_string(it->second);
+    return inline_expr(id, as_factor);
+  }
+
+  // The defining expression of a node (ignores whether it is a temporary).
+  std::string inline_expr(NodeId id, bool as_factor) {
+    const Node& n = p_.dag->node(id);
+    switch (n.kind) {
+      case Kind::Const: {
+        const std::string lit = literal(n.coef, s_);
+        return as_factor && cln::minusp(n.coef) ? "(" + lit + ")" : lit;
+      }
+      case Kind::Var:
+        return local_name(L_.name(n.var));
+      case Kind::Add: {
+        std::string out;
+        for (const auto& [child, a] : n.terms) {
+          const bool neg = cln::minusp(a);
+          const Rational mag = neg ? Rational(-a) : a;
+          std::string term = expr(child, false);
+          if (mag != 1) {
+            term = literal(mag, s_) + "*" + term;
+            ++ops_.muls;
+          }
+          if (out.empty()) out = neg ? "-" + term : term;
+          else {
+            out += neg ? " - " : " + ";
+            out += term;
+            ++ops_.adds;
+          }
+        }
+        if (!cln::zerop(n.coef)) {
+          out += cln::minusp(n.coef) ? " - " : " + ";
+          out += literal(cln::minusp(n.coef) ? Rational(-n.coef) : n.coef, s_);
+          ++ops_.adds;
+        }
+        return as_factor ? "(" + out + ")" : out;
+      }
+      case Kind::Mul: {
+        std::string num, den;
+        long num_count = 0, den_count = 0;
+        const auto append = [&](std::string& dst, long& count, const std::string& f) {
+          if (!dst.empty()) dst += "*";
+          dst += f;
+          ++count;
+        };
+        for (const auto& [b, e] : n.factors) {
+          const std::string base = expr(b, true);
+          const int mag = std::abs(e);
+          std::string& dst = e > 0 ? num : den;
+          long& count = e > 0 ? num_count : den_count;
+          if (mag <= 8) {
+            for (int i = 0; i < mag; ++i) append(dst, count, base);
+          } else {
+            append(dst, count, s_.pow + "(" + base + ", " + std::to_string(mag) + ".0" + s_.literal_suffix + ")");
+            ++ops_.pows;
+          }
+        }
+        const bool neg = cln::minusp(n.coef);
+        const Rational mag = neg ? Rational(-n.coef) : n.coef;
+        if (mag != 1 || num.empty()) {
+          num = num.empty() ? literal(mag, s_) : literal(mag, s_) + "*" + num;
+          ++num_count;
+        }
+        ops_.muls += num_count - 1 + (den_count > 0 ? den_count - 1 : 0);
+        std::string out = num;
+        if (den_count > 0) {
+          out += "/" + (den_count > 1 ? "(" + den + ")" : den);
+          ++ops_.divs;
+        }
+        if (neg) out = "-" + out;
+        return as_factor ? "(" + out + ")" : out;
+      }
+    }
+    throw std::logic_error("unknown node kind");
+  }
+
+  OpCount ops_;
+
+ private:
+  const Program& p_;
+  const Layout& L_;
+  const ScalarStyle& s_;
+};
+
+}  // namespace
+
+PrintedBody print_body(const Program& program, const Layout& layout, const ScalarStyle& style,
+                       const std::string& indent) {
+  PrintedBody b;
+  Printer pr(program, layout, style);
+  for (std::uint32_t v : program.used_vars) {
+    const bool input = layout.is_input(v);
+    b.reads += fmt::format("{}const {} {} = {}[{}];  // {}\n", indent, style.type,
+                           local_name(layout.name(v)), input ? "in" : "par", layout.slot(v),
+                           layout.name(v));
+  }
+  for (std::size_t i = 0; i < program.temps.size(); ++i)
+    b.temps += fmt::format("{}const {} t{} = {};\n", indent, style.type, i,
+                           pr.inline_expr(program.temps[i], false));
+  for (std::size_t i = 0; i < program.outputs.size(); ++i)
+    b.outs += fmt::format("{}out[{}] = {};  // {}\n", indent, i, pr.expr(program.outputs[i]),
+                          layout.out[i]);
+  b.ops = pr.ops_;
+  b.temp_count = program.temps.size();
+  return b;
+}
+
+}  // namespace tfgen

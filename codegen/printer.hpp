@@ -1,0 +1,41 @@
+// Prints a Program as straight-line C or C++ (one assignment per temporary).
+#pragma once
+
+#include "layout.hpp"
+#include "lower.hpp"
+
+#include <functional>
+#include <string>
+
+namespace tfgen {
+
+struct ScalarStyle {
+  std::string type = "double";
+  std::string literal_suffix;       // "f" for float
+  std::string pow = "std::pow";     // "pow", "powf", "std::pow"
+  static ScalarStyle cpp_double() { return {}; }
+};
+
+struct OpCount {
+  long adds = 0, muls = 0, divs = 0, pows = 0;
+  long total() const { return adds + muls + divs + pows; }
+};
+
+struct PrintedBody {
+  std::string reads;  // local copies of the used slots
+  std::string temps;  // const T t<i> = ...;
+  std::string outs;   // out[i] = ...;
+  OpCount ops;
+  std::size_t temp_count = 0;
+};
+
+// Local variable name of a slot: "eta[2]" → "eta_2", "gamma" → "gamma_rho".
+std::string local_name(const std::string& slot);
+
+// A rational printed as a literal that round-trips through the scalar type.
+std::string literal(const Rational& r, const ScalarStyle& style);
+
+PrintedBody print_body(const Program& program, const Layout& layout, const ScalarStyle& style,
+                       const std::string& indent = "  ");
+
+}  // namespace tfgen

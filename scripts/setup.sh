@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Installs the Debian packages tfgen needs on a fresh Debian 12 machine.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends \
+  build-essential cmake pkg-config clang \
+  libginac-dev libcln-dev ginac-tools \
+  libeigen3-dev libfmt-dev catch2 nlohmann-json3-dev libcli11-dev \
+  libboost-dev libbenchmark-dev gnuplot-nox >/dev/null

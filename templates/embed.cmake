@@ -1,0 +1,16 @@
+# Turns templates/*.in into a C++ source with their text (used by tfgen).
+# Invoked as: cmake -DOUT=<file> -DINPUTS="a|b" -P embed.cmake
+string(REPLACE "|" ";" INPUTS "${INPUTS}")
+set(body "#include \"render.hpp\"\n#include <map>\n#include <stdexcept>\nnamespace tfgen {\n")
+string(APPEND body "const std::string& template_text(const std::string& name) {\n")
+string(APPEND body "  static const std::map<std::string, std::string> texts = {\n")
+foreach(f IN LISTS INPUTS)
+  file(READ "${f}" text)
+  get_filename_component(base "${f}" NAME)
+  string(APPEND body "    {\"${base}\", R\"tfgen_template(${text})tfgen_template\"},\n")
+endforeach()
+string(APPEND body "  };\n  const auto it = texts.find(name);\n")
+string(APPEND body "  if (it == texts.end()) throw std::logic_error(\"no template \" + name);\n")
+string(APPEND body "  return it->second;\n}\n}  // namespace tfgen\n")
+file(WRITE "${OUT}.tmp" "${body}")
+file(RENAME "${OUT}.tmp" "${OUT}")
