@@ -1,0 +1,46 @@
+// Converts DAG nodes to GiNaC expressions (sharing preserved through a memo),
+// for inspection and for tests that compare with formulas written by hand.
+#pragma once
+
+#include "dag.hpp"
+
+#include <ginac/ginac.h>
+
+#include <functional>
+#include <unordered_map>
+
+namespace tfgen {
+
+class ToGinac {
+ public:
+  // symbol(v) gives the GiNaC symbol of variable v.
+  ToGinac(const Dag& dag, std::function<GiNaC::ex(std::uint32_t)> symbol)
+      : dag_(dag), symbol_(std::move(symbol)) {}
+
+  GiNaC::ex operator()(NodeId id) {
+    if (auto it = memo_.find(id); it != memo_.end()) return it->second;
+    const Node& n = dag_.node(id);
+    GiNaC::ex e;
+    switch (n.kind) {
+      case Kind::Const: e = GiNaC::numeric(n.coef); break;
+      case Kind::Var: e = symbol_(n.var); break;
+      case Kind::Add:
+        e = GiNaC::numeric(n.coef);
+        for (const auto& [c, a] : n.terms) e += GiNaC::numeric(a) * (*this)(c);
+        break;
+      case Kind::Mul:
+        e = GiNaC::numeric(n.coef);
+        for (const auto& [b, k] : n.factors) e *= GiNaC::pow((*this)(b), k);
+        break;
+    }
+    memo_.emplace(id, e);
+    return e;
+  }
+
+ private:
+  const Dag& dag_;
+  std::function<GiNaC::ex(std::uint32_t)> symbol_;
+  std::unordered_map<NodeId, GiNaC::ex> memo_;
+};
+
+}  // namespace tfgen

@@ -1,0 +1,65 @@
+// Exact-structure tests of the DAG and the printer on small pieces.
+#include "dag.hpp"
+#include "layout.hpp"
+#include "lower.hpp"
+#include "printer.hpp"
+#include "spec.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace tfgen;
+
+TEST_CASE("hash-consing gives one node per distinct expression", "[dag]") {
+  Dag g;
+  const Ex x{&g, g.var(0)}, y{&g, g.var(1)};
+  CHECK((x + y).id() == (y + x).id());
+  CHECK((x * y).id() == (y * x).id());
+  CHECK((x - x).is_zero());
+  CHECK(((x + y) - y).id() == x.id());
+  CHECK((x * x).id() == x.pow(2).id());
+  CHECK((Rational(2) * x + Rational(3) * x).id() == (Rational(5) * x).id());
+}
+
+TEST_CASE("derivatives are exact and memoised", "[dag]") {
+  Dag g;
+  const Ex x{&g, g.var(0)}, y{&g, g.var(1)};
+  const Ex f = x.pow(3) * y + x * y;
+  CHECK(f.diff(0).id() == (Rational(3) * x.pow(2) * y + y).id());
+  CHECK(f.diff(1).id() == (x.pow(3) + x).id());
+  const std::size_t before = g.size();
+  CHECK(f.diff(0).id() == f.diff(0).id());
+  CHECK(g.size() == before);
+  const Ex p{&g, g.var(Layout::kParamBase)};
+  CHECK((p * x).diff(0).id() == p.id());
+}
+
+TEST_CASE("literals round-trip and integers print as doubles", "[printer]") {
+  const ScalarStyle s;
+  CHECK(literal(Rational(2), s) == "2.0");
+  CHECK(literal(Rational(-1) / 2, s) == "-0.5");
+  CHECK(std::stod(literal(Rational(1) / 3, s)) == 1.0 / 3.0);
+  CHECK(local_name("Gamma[1][2]") == "Gamma_1_2");
+  CHECK(local_name("gamma") == "gamma_rho");
+}
+
+TEST_CASE("shared nodes become one temporary each", "[printer]") {
+  const Spec spec = make_spec(1, 1, "", DesignKind::Ideal, "");
+  const Layout L(spec);
+  Dag g;
+  const Ex y{&g, g.var(L.y())}, r{&g, g.var(L.yr(0))};
+  const Ex e = y - r;
+  const Program p = lower(g, {(e * e).id(), (e + y).id()});
+  const PrintedBody b = print_body(p, L, ScalarStyle{});
+  CHECK(b.temps == "  const double t0 = y - yr_0;\n");
+  CHECK(b.outs == "  out[0] = t0*t0;  // u\n  out[1] = 2.0*y - yr_0;  // theta_hat_dot[1]\n");
+}
+
+TEST_CASE("rational parsing accepts decimals, exponents and fractions", "[spec]") {
+  CHECK(parse_rational("2") == 2);
+  CHECK(parse_rational("-1.5") == Rational(-3) / 2);
+  CHECK(parse_rational("1e-3") == Rational(1) / 1000);
+  CHECK(parse_rational("3/4") == Rational(3) / 4);
+  CHECK_THROWS_AS(parse_rational("1.2.3"), SpecError);
+  CHECK_THROWS_AS(parse_rational("x"), SpecError);
+  CHECK_THROWS_AS(parse_rational(""), SpecError);
+}
