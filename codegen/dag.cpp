@@ -31,6 +31,12 @@ Rational rational_power(const Rational& base, int e) {
 
 }  // namespace
 
+// Sums with more terms than this stay one shared node when they appear
+// inside another sum (α_i holds β_i, λ̇_n holds u): flattening them would
+// copy their terms and lose the sharing. Measured on n = ρ = 3 and 4: 2 gives
+// the fewest emitted operations (docs/benchmarks.md).
+constexpr std::size_t kFlattenLimit = 2;
+
 bool Dag::Equal::operator()(NodeId a, NodeId b) const {
   const Node& x = (*nodes)[a];
   const Node& y = (*nodes)[b];
@@ -85,6 +91,10 @@ void Dag::absorb_term(std::vector<std::pair<NodeId, Rational>>& acc, Rational& c
       constant = constant + a * n.coef;
       return;
     case Kind::Add:
+      if (n.terms.size() > kFlattenLimit) {  // keep big sums as shared nodes
+        acc.emplace_back(t, a);
+        return;
+      }
       constant = constant + a * n.coef;
       for (const auto& [child, b] : n.terms) acc.emplace_back(child, a * b);
       return;
