@@ -60,7 +60,8 @@ class Printer {
         for (const auto& [child, a] : n.terms) {
           const bool neg = cln::minusp(a);
           const Rational mag = neg ? Rational(-a) : a;
-          std::string term = expr(child, false);
+          // A large sum kept as one term of this sum needs parentheses.
+          std::string term = expr(child, p_.dag->node(child).kind == Kind::Add);
           if (mag != 1) {
             term = literal(mag, s_) + "*" + term;
             ++ops_.muls;

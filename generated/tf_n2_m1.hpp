@@ -65,7 +65,7 @@ inline void eval(const double* in, const double* par, double* out) noexcept {
   const double t2 = lambda_1*k_2;
   const double t3 = -y + t1;
   const double t4 = y - yr_0;
-  const double t5 = -k_2*t0 - lambda_2*theta_hat_2 + theta_hat_3*t3 - eta_2*theta_hat_4 - t4*(d_1 + c_1);
+  const double t5 = -k_2*t0 - (lambda_2*theta_hat_2 + theta_hat_3*t3 - eta_2*theta_hat_4) - t4*(d_1 + c_1);
   const double t6 = t2 + rho_hat*t5 + rho_hat*yr_1;
 
   out[0] = t6;  // u

@@ -83,7 +83,7 @@ inline void eval(const double* in, const double* par, double* out) noexcept {
   const double t14 = rho_hat*t12;
   const double t15 = t7*(lambda_2 - t14);
   const double t16 = y - t3;
-  const double t17 = t4 + t5 + t9 - t10 + lambda_2*theta_hat_1;
+  const double t17 = t4 + t5 + (t9 - t10 + lambda_2*theta_hat_1);
   const double t18 = theta_hat_2 - d_1 - c_1;
   const double t19 = lambda_2 - rho_hat*t11 - rho_hat*yr_1;
   const double t20 = rho_hat*lambda_2*t18;
@@ -114,12 +114,12 @@ inline void eval(const double* in, const double* par, double* out) noexcept {
   const double t45 = rho_hat*t2*t19 + rho_hat*rho_hat*t2*t6*t18;
   const double t46 = -rho_hat*t2*t7 + rho_hat*rho_hat*lambda_2*t2*t18;
   const double t47 = gamma_rho*sgn_b*t12*t12;
-  const double t48 = lambda_2 - t14 - rho_hat*t7*t18 + rho_hat*rho_hat*lambda_2*t18*t18;
+  const double t48 = (lambda_2 - t14 - rho_hat*t7*t18) + rho_hat*rho_hat*lambda_2*t18*t18;
   const double t49 = rho_hat*t18*t19;
-  const double t50 = -y + yr_0 + t6 + t49 + rho_hat*rho_hat*t6*t18*t18;
+  const double t50 = (-y + yr_0 + t6) + t49 + rho_hat*rho_hat*t6*t18*t18;
   const double t51 = -eta_3 + t1 - rho_hat*rho_hat*t2*t18*t18;
-  const double t52 = -theta_hat_1 + rho_hat*t37 - rho_hat*theta_hat_2*t18 - t47 - 2.0*gamma_rho*sgn_b*t7*t12*t18 + rho_hat*t18*t40 + rho_hat*t2*(Gamma_3_1*t48 + Gamma_3_2*t50 + Gamma_3_3*t51) - rho_hat*t6*(Gamma_2_1*t48 + Gamma_2_2*t50 + Gamma_2_3*t51) + rho_hat*t41;
-  const double t53 = lambda_3 - rho_hat*t17*t18 + rho_hat*t0*t34 + rho_hat*t2*t36 + rho_hat*t16*t37 + rho_hat*yr_1*t8 + t38 - gamma_rho*sgn_b*t7*t12*t12 - theta_hat_1*t7 - t19*t40 + rho_hat*t2*t42 - rho_hat*t6*t41 - rho_hat*yr_2;
+  const double t52 = -theta_hat_1 + (rho_hat*t37 - rho_hat*theta_hat_2*t18 - t47 - 2.0*gamma_rho*sgn_b*t7*t12*t18) + rho_hat*t18*t40 + rho_hat*t2*(Gamma_3_1*t48 + Gamma_3_2*t50 + Gamma_3_3*t51) - rho_hat*t6*(Gamma_2_1*t48 + Gamma_2_2*t50 + Gamma_2_3*t51) + rho_hat*t41;
+  const double t53 = lambda_3 - ((rho_hat*t17*t18 + rho_hat*t0*t34 + rho_hat*t2*t36 + rho_hat*t16*t37 + rho_hat*yr_1*t8 + t38 - gamma_rho*sgn_b*t7*t12*t12) - theta_hat_1*t7 - t19*t40 + rho_hat*t2*t42 - rho_hat*t6*t41) - rho_hat*yr_2;
   const double t54 = t15 - t21 - lambda_2*t52*t53;
   const double t55 = t13 - t23 - t6*t52*t53;
   const double t56 = -t25 + t26 + t2*t52*t53;
@@ -132,7 +132,7 @@ inline void eval(const double* in, const double* par, double* out) noexcept {
   const double t63 = t59 - t60 + rho_hat*rho_hat*t6*t18*t36;
   const double t64 = -rho_hat*t7*t37 + rho_hat*rho_hat*lambda_2*t18*t37;
   const double t65 = -y + yr_0 + t49 - rho_hat*rho_hat*t2*t18*t37;
-  const double t66 = -lambda_2 + t14 - rho_hat*t7*t8 + rho_hat*rho_hat*lambda_2*t8*t18;
+  const double t66 = (-lambda_2 + t14 - rho_hat*t7*t8) + rho_hat*rho_hat*lambda_2*t8*t18;
   const double t67 = -t6 + rho_hat*rho_hat*t6*t8*t18;
   const double t68 = eta_3 - t1 - rho_hat*rho_hat*t2*t8*t18;
   const double t69 = -rho_hat*t7 + rho_hat*rho_hat*lambda_2*t18;
@@ -147,7 +147,7 @@ inline void eval(const double* in, const double* par, double* out) noexcept {
   const double t78 = Gamma_1_1*t54 + Gamma_1_2*t55 + Gamma_1_3*t56;
   const double t79 = Gamma_2_1*t54 + Gamma_2_2*t55 + Gamma_2_3*t56;
   const double t80 = Gamma_3_1*t54 + Gamma_3_2*t55 + Gamma_3_3*t56;
-  const double t81 = -t19 + t17*t52 + t0*(rho_hat*t18*(-t28 + t29 + t32 + t33) - rho_hat*k_1*t34 - rho_hat*k_2*t36 - rho_hat*k_3*t37 - 2.0*gamma_rho*sgn_b*t7*t12*t34 + rho_hat*t34*t40 + rho_hat*t2*(Gamma_3_1*t57 + Gamma_3_2*t58 + Gamma_3_3*t61) - rho_hat*k_2*t42 - rho_hat*t31*t41 - rho_hat*t6*(Gamma_2_1*t57 + Gamma_2_2*t58 + Gamma_2_3*t61)) + t2*(rho_hat*t34 + rho_hat*t18*(k_3 - t30 + t35) - 2.0*gamma_rho*sgn_b*t7*t12*t36 + rho_hat*t36*t40 + rho_hat*t2*(Gamma_3_1*t62 + Gamma_3_2*t63 - rho_hat*rho_hat*Gamma_3_3*t2*t18*t36) - rho_hat*k_2*t41 - rho_hat*t6*(Gamma_2_1*t62 + Gamma_2_2*t63 - rho_hat*rho_hat*Gamma_2_3*t2*t18*t36)) + t16*(rho_hat*t36 + rho_hat*t18*(k_2 - theta_hat_3) - 2.0*gamma_rho*sgn_b*t7*t12*t37 + rho_hat*t37*t40 + rho_hat*t42 + rho_hat*t2*(Gamma_3_1*t64 + rho_hat*rho_hat*Gamma_3_2*t6*t18*t37 + Gamma_3_3*t65) - rho_hat*t6*(Gamma_2_1*t64 + rho_hat*rho_hat*Gamma_2_2*t6*t18*t37 + Gamma_2_3*t65)) + yr_1*(theta_hat_1 + t47 - 2.0*gamma_rho*sgn_b*t7*t8*t12 + rho_hat*t8*t40 + rho_hat*t2*(Gamma_3_1*t66 + Gamma_3_2*t67 + Gamma_3_3*t68) - rho_hat*t6*(Gamma_2_1*t66 + Gamma_2_2*t67 + Gamma_2_3*t68)) + yr_2*(-2.0*gamma_rho*sgn_b*t7*t12 + rho_hat*t8 + rho_hat*t40 + rho_hat*t2*(Gamma_3_1*t69 + rho_hat*rho_hat*Gamma_3_2*t6*t18 - rho_hat*rho_hat*Gamma_3_3*t2*t18) - rho_hat*t6*(Gamma_2_1*t69 + rho_hat*rho_hat*Gamma_2_2*t6*t18 - rho_hat*rho_hat*Gamma_2_3*t2*t18)) + t70 + k_2*t71 + (-t39 - c_2 + rho_hat*theta_hat_1*t18 + rho_hat*t2*(Gamma_3_1*t72 - rho_hat*Gamma_3_2*t6*t18 + rho_hat*Gamma_3_3*t2*t18) - rho_hat*t6*(Gamma_2_1*t72 - rho_hat*Gamma_2_2*t6*t18 + rho_hat*Gamma_2_3*t2*t18))*t73 - gamma_rho*sgn_b*t7*t12*(yr_2 + t17*t18 + t0*t34 + t2*t36 + t16*t37 + yr_1*t8 - t40*t74 - 2.0*rho_hat*t18*t18*t19*d_2 + t2*t42 + rho_hat*t2*(Gamma_3_1*t75 + Gamma_3_2*t76 + Gamma_3_3*t77) - t6*t41 - rho_hat*t6*(Gamma_2_1*t75 + Gamma_2_2*t76 + Gamma_2_3*t77)) - t53*(t52*t52*d_3 + c_3) + (-y + yr_0 + t20)*t78 + (rho_hat*t6*t18 + rho_hat*t17 + rho_hat*t0*(-k_3 + t30) - rho_hat*k_2*t2 + 2.0*gamma_rho*sgn_b*t6*t7*t12 - rho_hat*t6*t40 - 2.0*rho_hat*rho_hat*t18*t19*d_2 + rho_hat*t2*(Gamma_3_1*t43 + Gamma_3_2*t44 + Gamma_3_3*t45) - rho_hat*t6*(Gamma_2_1*t43 + Gamma_2_2*t44 + Gamma_2_3*t45))*t79 + (rho_hat*t18*(-eta_3 + t1) - rho_hat*k_2*t0 + rho_hat*t16 - 2.0*gamma_rho*sgn_b*t2*t7*t12 + rho_hat*t2*t40 + rho_hat*t2*(Gamma_3_1*t46 + rho_hat*rho_hat*Gamma_3_2*t2*t6*t18 - rho_hat*rho_hat*Gamma_3_3*t2*t2*t18) - rho_hat*t6*(Gamma_2_1*t46 + rho_hat*rho_hat*Gamma_2_2*t2*t6*t18 - rho_hat*rho_hat*Gamma_2_3*t2*t2*t18))*t80 - t19*t52*(rho_hat*t2*(lambda_2*Gamma_3_1 + Gamma_3_2*t6 - Gamma_3_3*t2) - rho_hat*t6*(lambda_2*Gamma_2_1 + Gamma_2_2*t6 - Gamma_2_3*t2));
+  const double t81 = -t19 + (t17*t52 + t0*((rho_hat*t18*(-t28 + t29 + t32 + t33) - rho_hat*k_1*t34 - rho_hat*k_2*t36 - rho_hat*k_3*t37 - 2.0*gamma_rho*sgn_b*t7*t12*t34) + rho_hat*t34*t40 + rho_hat*t2*(Gamma_3_1*t57 + Gamma_3_2*t58 + Gamma_3_3*t61) - rho_hat*k_2*t42 - rho_hat*t31*t41 - rho_hat*t6*(Gamma_2_1*t57 + Gamma_2_2*t58 + Gamma_2_3*t61)) + t2*((rho_hat*t34 + rho_hat*t18*(k_3 - t30 + t35) - 2.0*gamma_rho*sgn_b*t7*t12*t36) + rho_hat*t36*t40 + rho_hat*t2*(Gamma_3_1*t62 + Gamma_3_2*t63 - rho_hat*rho_hat*Gamma_3_3*t2*t18*t36) - rho_hat*k_2*t41 - rho_hat*t6*(Gamma_2_1*t62 + Gamma_2_2*t63 - rho_hat*rho_hat*Gamma_2_3*t2*t18*t36)) + t16*((rho_hat*t36 + rho_hat*t18*(k_2 - theta_hat_3) - 2.0*gamma_rho*sgn_b*t7*t12*t37) + rho_hat*t37*t40 + rho_hat*t42 + rho_hat*t2*(Gamma_3_1*t64 + rho_hat*rho_hat*Gamma_3_2*t6*t18*t37 + Gamma_3_3*t65) - rho_hat*t6*(Gamma_2_1*t64 + rho_hat*rho_hat*Gamma_2_2*t6*t18*t37 + Gamma_2_3*t65)) + yr_1*(theta_hat_1 + t47 - 2.0*gamma_rho*sgn_b*t7*t8*t12 + rho_hat*t8*t40 + rho_hat*t2*(Gamma_3_1*t66 + Gamma_3_2*t67 + Gamma_3_3*t68) - rho_hat*t6*(Gamma_2_1*t66 + Gamma_2_2*t67 + Gamma_2_3*t68)) + yr_2*(-2.0*gamma_rho*sgn_b*t7*t12 + rho_hat*t8 + rho_hat*t40 + rho_hat*t2*(Gamma_3_1*t69 + rho_hat*rho_hat*Gamma_3_2*t6*t18 - rho_hat*rho_hat*Gamma_3_3*t2*t18) - rho_hat*t6*(Gamma_2_1*t69 + rho_hat*rho_hat*Gamma_2_2*t6*t18 - rho_hat*rho_hat*Gamma_2_3*t2*t18)) + t70 + k_2*t71 + (-t39 - c_2 + rho_hat*theta_hat_1*t18 + rho_hat*t2*(Gamma_3_1*t72 - rho_hat*Gamma_3_2*t6*t18 + rho_hat*Gamma_3_3*t2*t18) - rho_hat*t6*(Gamma_2_1*t72 - rho_hat*Gamma_2_2*t6*t18 + rho_hat*Gamma_2_3*t2*t18))*t73 - gamma_rho*sgn_b*t7*t12*(yr_2 + ((t17*t18 + t0*t34 + t2*t36 + t16*t37 + yr_1*t8) - t40*t74 - 2.0*rho_hat*t18*t18*t19*d_2 + t2*t42 + rho_hat*t2*(Gamma_3_1*t75 + Gamma_3_2*t76 + Gamma_3_3*t77) - t6*t41 - rho_hat*t6*(Gamma_2_1*t75 + Gamma_2_2*t76 + Gamma_2_3*t77)))) - t53*(t52*t52*d_3 + c_3) + ((-y + yr_0 + t20)*t78 + ((rho_hat*t6*t18 + rho_hat*t17 + rho_hat*t0*(-k_3 + t30) - rho_hat*k_2*t2 + 2.0*gamma_rho*sgn_b*t6*t7*t12) - rho_hat*t6*t40 - 2.0*rho_hat*rho_hat*t18*t19*d_2 + rho_hat*t2*(Gamma_3_1*t43 + Gamma_3_2*t44 + Gamma_3_3*t45) - rho_hat*t6*(Gamma_2_1*t43 + Gamma_2_2*t44 + Gamma_2_3*t45))*t79 + ((rho_hat*t18*(-eta_3 + t1) - rho_hat*k_2*t0 + rho_hat*t16 - 2.0*gamma_rho*sgn_b*t2*t7*t12) + rho_hat*t2*t40 + rho_hat*t2*(Gamma_3_1*t46 + rho_hat*rho_hat*Gamma_3_2*t2*t6*t18 - rho_hat*rho_hat*Gamma_3_3*t2*t2*t18) - rho_hat*t6*(Gamma_2_1*t46 + rho_hat*rho_hat*Gamma_2_2*t2*t6*t18 - rho_hat*rho_hat*Gamma_2_3*t2*t2*t18))*t80) - t19*t52*(rho_hat*t2*(lambda_2*Gamma_3_1 + Gamma_3_2*t6 - Gamma_3_3*t2) - rho_hat*t6*(lambda_2*Gamma_2_1 + Gamma_2_2*t6 - Gamma_2_3*t2));
   const double t82 = rho_hat*yr_3;
 
   out[0] = t81 + t82;  // u

@@ -136,7 +136,7 @@ inline void eval(const double* in, const double* par, double* out) noexcept {
   const double t23 = theta_hat_5*t7;
   const double t24 = theta_hat_6*t2;
   const double t25 = eta_2*theta_hat_7;
-  const double t26 = t9 - t20 + t21 + t22 - t23 - t24 - t25 - t18*t19;
+  const double t26 = t9 - (t20 + t21 + t22 - t23 - t24 - t25) - t18*t19;
   const double t27 = yr_1 + t26;
   const double t28 = y - t5;
   const double t29 = theta_hat_4 - d_1 - c_1;
@@ -158,7 +158,7 @@ inline void eval(const double* in, const double* par, double* out) noexcept {
   const double t45 = Gamma_6_1*t31 + Gamma_6_2*t32 + Gamma_6_3*t33 + Gamma_6_4*t34 + Gamma_6_5*t35 + Gamma_6_6*t36 + Gamma_6_7*t37;
   const double t46 = Gamma_7_1*t31 + Gamma_7_2*t32 + Gamma_7_3*t33 + Gamma_7_4*t34 + Gamma_7_5*t35 + Gamma_7_6*t36 + Gamma_7_7*t37;
   const double t47 = rho_hat*yr_2;
-  const double t48 = t15 + k_3*t10 + rho_hat*(-t9 + t20 + t21 + t22 - t23 - t24 - t25 + theta_hat_1*t16)*t29 + rho_hat*t0*(k_1*k_4 - k_3*t38 - k_2*(-k_3 + t39 - k_1*t38) - -theta_hat_4*t40 - theta_hat_5*(-k_3 + t39) + k_2*theta_hat_6) + rho_hat*t2*(t40 - -theta_hat_7 + theta_hat_4*(k_3 - t39) + k_2*theta_hat_5) + rho_hat*t4*(-k_3 + theta_hat_6 + t39 - k_2*theta_hat_4) + rho_hat*t28*(-k_2 + theta_hat_5) + rho_hat*yr_1*t19 + k_2*(lambda_3 - t11 - k_1*t10) + rho_hat*k_2*theta_hat_2*t10 - rho_hat*theta_hat_3*t12 - rho_hat*theta_hat_2*t14 - gamma_rho*sgn_b*t18*t27*t27 - theta_hat_1*t18 - t30*(rho_hat*rho_hat*t29*t29*d_2 + c_2) + rho_hat*(-lambda_3 + t11)*t41 + rho_hat*(y + t8)*t43 + rho_hat*t7*t44 + rho_hat*t2*t45 + rho_hat*eta_2*t46 - rho_hat*lambda_2*t42;
+  const double t48 = t15 + k_3*t10 + ((rho_hat*(-t9 + (t20 + t21 + t22 - t23 - t24 - t25 + theta_hat_1*t16))*t29 + rho_hat*t0*((k_1*k_4 - k_3*t38 - k_2*(-k_3 + t39 - k_1*t38)) - (-theta_hat_4*t40 - theta_hat_5*(-k_3 + t39) + k_2*theta_hat_6)) + rho_hat*t2*(t40 - (-theta_hat_7 + theta_hat_4*(k_3 - t39) + k_2*theta_hat_5)) + rho_hat*t4*(-k_3 + theta_hat_6 + t39 - k_2*theta_hat_4) + rho_hat*t28*(-k_2 + theta_hat_5) + rho_hat*yr_1*t19 + k_2*(lambda_3 - t11 - k_1*t10) + rho_hat*k_2*theta_hat_2*t10 - rho_hat*theta_hat_3*t12 - rho_hat*theta_hat_2*t14 - gamma_rho*sgn_b*t18*t27*t27) - theta_hat_1*t18 - t30*(rho_hat*rho_hat*t29*t29*d_2 + c_2) + (rho_hat*(-lambda_3 + t11)*t41 + rho_hat*(y + t8)*t43 + rho_hat*t7*t44 + rho_hat*t2*t45 + rho_hat*eta_2*t46 - rho_hat*lambda_2*t42));
 
   out[0] = t47 + t48;  // u
   out[1] = Gamma_1_1*t31 + Gamma_1_2*t32 + Gamma_1_3*t33 + Gamma_1_4*t34 + Gamma_1_5*t35 + Gamma_1_6*t36 + Gamma_1_7*t37;  // theta_hat_dot[1]
