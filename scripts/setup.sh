@@ -9,4 +9,4 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake pkg-config clang \
   libginac-dev libcln-dev ginac-tools \
   libeigen3-dev libfmt-dev catch2 nlohmann-json3-dev libcli11-dev \
-  libboost-dev libbenchmark-dev gnuplot-nox >/dev/null
+  libboost-dev libbenchmark-dev gnuplot-nox time >/dev/null
