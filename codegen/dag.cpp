@@ -174,6 +174,16 @@ NodeId Dag::product(const std::vector<std::pair<NodeId, int>>& factors, const Ra
   return intern(std::move(n));
 }
 
+NodeId Dag::raw_product(NodeId a, NodeId b) {
+  Node n;
+  n.kind = Kind::Mul;
+  n.coef = 1;
+  n.factors = a < b ? std::vector<std::pair<NodeId, int>>{{a, 1}, {b, 1}}
+                    : std::vector<std::pair<NodeId, int>>{{b, 1}, {a, 1}};
+  n.deps = nodes_[a].deps | nodes_[b].deps;
+  return intern(std::move(n));
+}
+
 NodeId Dag::scale(NodeId a, const Rational& c) {
   if (cln::zerop(c)) return zero_;
   if (c == 1) return a;

@@ -52,6 +52,10 @@ class Dag {
   NodeId product(const std::vector<std::pair<NodeId, int>>& factors,
                  const Rational& coef = 1);
 
+  // a·b as a product node whose factors are a and b themselves, without
+  // flattening (a or b may be products). Only for lowering, after the design.
+  NodeId raw_product(NodeId a, NodeId b);
+
   NodeId add(NodeId a, NodeId b) { return sum({{a, 1}, {b, 1}}); }
   NodeId sub(NodeId a, NodeId b) { return sum({{a, 1}, {b, -1}}); }
   NodeId mul(NodeId a, NodeId b) { return product({{a, 1}, {b, 1}}); }

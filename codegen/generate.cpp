@@ -49,7 +49,7 @@ Generated generate(const Spec& spec) { return generate(*derive(spec)); }
 Generated generate(const Design& d) {
   const Spec& spec = d.spec;
   const Layout& L = d.layout;
-  const Program prog = lower(*d.dag, d.out);
+  const Program prog = lower(*d.dag, d.out);  // adds sub-product nodes to the DAG
   const ScalarStyle style = ScalarStyle::cpp_double();
   const PrintedBody body = print_body(prog, L, style);
 
@@ -57,7 +57,7 @@ Generated generate(const Design& d) {
   g.header_file = spec.name + ".hpp";
   g.manifest_file = spec.name + ".json";
   g.dag_nodes = d.dag->size();
-  g.reachable_nodes = d.dag->reachable(d.out).size();
+  g.reachable_nodes = d.dag->reachable(d.out).size();  // before lowering
   g.temps = body.temp_count;
   g.ops = body.ops;
 

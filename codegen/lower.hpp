@@ -1,5 +1,6 @@
 // Flat assignment list: which DAG nodes become temporaries (one per shared
-// node), in topological order. Language-independent; printers read it.
+// node), in a deterministic topological order. Language-independent;
+// printers read it.
 #pragma once
 
 #include "dag.hpp"
@@ -13,16 +14,26 @@ namespace tfgen {
 struct Program {
   const Dag* dag = nullptr;
   std::vector<NodeId> outputs;                    // in slot order
-  std::vector<NodeId> temps;                      // materialised nodes, by id
+  std::vector<NodeId> temps;                      // materialised nodes, topological
   std::unordered_map<NodeId, std::size_t> temp_of;
   std::vector<std::uint32_t> used_vars;           // sorted variable indices
+  // Products rewritten by the sub-product pass: factor list to print instead
+  // of the node's own (coefficient unchanged).
+  std::unordered_map<NodeId, std::vector<std::pair<NodeId, int>>> factors_override;
 
   bool is_temp(NodeId id) const { return temp_of.count(id) != 0; }
+  const std::vector<std::pair<NodeId, int>>& factors(NodeId id) const {
+    const auto it = factors_override.find(id);
+    return it != factors_override.end() ? it->second : dag->node(id).factors;
+  }
 };
 
-// A node becomes a temporary when it is not a leaf and is referenced twice
-// or more (counting outputs), or raised to a power ≥ 2 (so its value is
-// computed once and multiplied).
-Program lower(const Dag& dag, const std::vector<NodeId>& outputs);
+// 1. Common sub-products: a pair of factors that occurs in two or more
+//    products becomes one product node (x·y·z and x·y·w share x·y), greedily,
+//    most frequent pair first, until no pair repeats.
+// 2. A non-leaf node becomes a temporary when it is referenced twice or more
+//    (counting outputs) or raised to a power ≥ 2; others are inlined.
+// New product nodes are added to `dag` (never flattened, see raw_product).
+Program lower(Dag& dag, const std::vector<NodeId>& outputs);
 
 }  // namespace tfgen

@@ -88,7 +88,7 @@ class Printer {
           dst += f;
           ++count;
         };
-        for (const auto& [b, e] : n.factors) {
+        for (const auto& [b, e] : p_.factors(id)) {
           const std::string base = expr(b, true);
           const int mag = std::abs(e);
           std::string& dst = e > 0 ? num : den;

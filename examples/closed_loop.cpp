@@ -10,7 +10,16 @@
 //
 // Usage: closed_loop [--a1 VALUE] [--kappa K] [--k k1,k2,k3] [--dt DT]
 //                    [--t-end T] [--csv PATH]
-#include "tf_n3_m0_a0.hpp"
+// --kappa sets c_i = d_i = gamma = K and Gamma = K I. The nonlinear-damping
+// terms make the closed loop stiff for larger K; explicit RK4 then needs a
+// smaller --dt (e.g. K = 1 needs dt <= 1e-4, K = 2 about 1e-5).
+// The controller header and namespace; scripts/main.sh passes the freshly
+// generated one, the default is the checked-in header.
+#ifndef TFGEN_CONTROLLER_HEADER
+#define TFGEN_CONTROLLER_HEADER "tf_n3_m0_a0.hpp"
+#define TFGEN_CONTROLLER_NS tf_n3_m0_a0
+#endif
+#include TFGEN_CONTROLLER_HEADER
 
 #include <algorithm>
 #include <array>
@@ -23,7 +32,7 @@
 
 namespace {
 
-namespace tf = tf_n3_m0_a0;
+namespace tf = TFGEN_CONTROLLER_NS;
 
 using Vec3 = std::array<double, 3>;
 using Mat3 = std::array<std::array<double, 3>, 3>;
@@ -362,7 +371,7 @@ int main(int argc, char** argv) {
     const double t = n * dt;
     for (int i = 0; i < NSTATE; ++i)
       if (!std::isfinite(x[i])) {
-        std::printf("non-finite state %s at t = %.6f s\n", state_name(i), t);
+        std::printf("non-finite state %s at t = %.6f s (stiff? try a smaller --dt)\n", state_name(i), t);
         if (csv) std::fclose(csv);
         return 1;
       }
@@ -371,7 +380,7 @@ int main(int argc, char** argv) {
     const double u = out[sim.s.u];
     const double z[3] = {out[sim.s.z[0]], out[sim.s.z[1]], out[sim.s.z[2]]};
     if (!std::isfinite(u)) {
-      std::printf("non-finite control u at t = %.6f s\n", t);
+      std::printf("non-finite control u at t = %.6f s (stiff? try a smaller --dt)\n", t);
       if (csv) std::fclose(csv);
       return 1;
     }
@@ -411,8 +420,8 @@ int main(int argc, char** argv) {
   std::printf("max |u|                    : %.6g\n", max_abs_u);
   std::printf("V(0)                       : %.10g\n", V0);
   std::printf("max V                      : %.10g\n", V_max);
-  std::printf("V increased (tol %.1e)    : %s (largest increase between samples %.3e at t = %.2f s)\n",
-              1e-9 * std::max(1.0, V0), V_increased ? "YES" : "no", max_increase, t_max_increase);
+  std::printf("V ever increased           : %s (tol %.1e; largest increase between samples %.3e at t = %.2f s)\n",
+              V_increased ? "YES" : "no", 1e-9 * std::max(1.0, V0), max_increase, t_max_increase);
   std::printf("final theta_hat [b0,a2,a1] : %.6f %.6f %.6f  (true %g %g %g)\n", x[THETA_HAT], x[THETA_HAT + 1],
               x[THETA_HAT + 2], sim.plant.b0, sim.plant.a2, sim.plant.a1);
   std::printf("final rho_hat              : %.6f  (true 1/b0 = %g)\n", x[RHO_HAT], 1.0 / sim.plant.b0);

@@ -64,3 +64,12 @@ add_test(NAME golden_and_determinism
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR}/generated)
 add_test(NAME compile_warnings
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compile_warnings.sh ${PROJECT_SOURCE_DIR}/generated ${gen_dir})
+
+# The checked-in n = rho = 3 controller in closed loop with the thesis's plant
+# (stable and unstable): the Lyapunov function must never increase.
+foreach(a1 5 -1)
+  add_test(NAME closed_loop_V_a1_${a1} COMMAND closed_loop --a1 ${a1})
+  set_tests_properties(closed_loop_V_a1_${a1} PROPERTIES
+    PASS_REGULAR_EXPRESSION "V ever increased +: no"
+    FAIL_REGULAR_EXPRESSION "V ever increased +: yes;non-finite")
+endforeach()
