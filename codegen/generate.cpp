@@ -127,6 +127,13 @@ Generated generate(const Design& d) {
   return g;
 }
 
+OpCount control_op_count(const Spec& spec) {
+  const auto d = derive(spec);
+  const std::size_t q = static_cast<std::size_t>(d->layout.q);
+  const std::vector<NodeId> outs(d->out.begin(), d->out.begin() + static_cast<long>(q + 2));
+  return print_body(lower(*d->dag, outs), d->layout, ScalarStyle::cpp_double()).ops;
+}
+
 void write_atomically(const std::string& dir, const Generated& g) {
   namespace fs = std::filesystem;
   std::error_code ec;

@@ -25,6 +25,10 @@ std::string canonical_command(const Spec& spec);
 Generated generate(const Spec& spec);
 Generated generate(const Design& design);
 
+// Operations emitted for u, θ̂̇ and ρ̂̇ alone (no filters, no z), for the
+// benchmark: derives and lowers again with only those outputs.
+OpCount control_op_count(const Spec& spec);
+
 // Writes each file to a temporary name in `dir`, then renames, so that no
 // half-written file is ever left behind. Throws std::runtime_error.
 void write_atomically(const std::string& dir, const Generated& g);

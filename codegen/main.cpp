@@ -33,14 +33,14 @@ int main(int argc, char** argv) {
   bool stats = false, version = false;
   app.add_option("--n", n, "plant order n >= 1 (e.g. --n 3)");
   app.add_option("--rho", rho, "relative degree 1 <= rho <= n (e.g. --rho 3); or give --m");
-  app.add_option("--m", m, "degree of B(s), 0 <= m < n; rho = n - m");
+  app.add_option("--m", m, "degree of B(s), 0 <= m < n; rho = n - m (e.g. --n 4 --m 2)");
   app.add_option("--known", known,
                  "known plant coefficients folded in as constants, any entry of\n"
                  "theta = [b_m..b_0, a_{n-1}..a_0] but b_m (e.g. --known a0=0,b1=2.5)");
-  app.add_option("--out", out, "output directory, created if missing (default: .)");
-  app.add_option("--name", name, "controller name, a C identifier (default: tf_n<n>_m<m>)");
-  app.add_option("--design", design, "ideal (spec section 3) or robust (spec section 4)");
-  app.add_flag("--stats", stats, "print generation statistics as one JSON line on stdout");
+  app.add_option("--out", out, "output directory, created if missing (default: .; e.g. --out build/ctl)");
+  app.add_option("--name", name, "controller name, a C identifier (default: tf_n<n>_m<m>; e.g. --name plant_ctl)");
+  app.add_option("--design", design, "ideal (spec section 3, default) or robust (spec section 4; not yet available)");
+  app.add_flag("--stats", stats, "print generation statistics as one JSON line on stdout, including the\noperation count of u and the update laws alone (e.g. --stats)");
   app.add_flag("--version", version, "print the version and exit");
   app.footer(fmt::format("Largest supported sizes: n <= {}, rho <= {}. Exit status 2 on bad input.",
                          tfgen::kMaxN, tfgen::kMaxRho));
@@ -74,12 +74,15 @@ int main(int argc, char** argv) {
     const tfgen::Generated g = tfgen::generate(spec);
     tfgen::write_atomically(out, g);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (stats)
+    if (stats) {
+      const tfgen::OpCount control = tfgen::control_op_count(spec);
       std::printf(
           "{\"name\": \"%s\", \"n\": %d, \"rho\": %d, \"seconds\": %.4f, \"dag_nodes\": %zu, "
-          "\"temporaries\": %zu, \"ops\": %ld, \"adds\": %ld, \"muls\": %ld, \"header_bytes\": %zu}\n",
+          "\"temporaries\": %zu, \"ops\": %ld, \"adds\": %ld, \"muls\": %ld, \"ops_u_update\": %ld, "
+          "\"header_bytes\": %zu}\n",
           spec.name.c_str(), n, rho, secs, g.reachable_nodes, g.temps, g.ops.total(), g.ops.adds,
-          g.ops.muls, g.header.size());
+          g.ops.muls, control.total(), g.header.size());
+    }
   } catch (const tfgen::SpecError& e) {
     return fail(e.what());
   } catch (const std::exception& e) {
