@@ -79,7 +79,7 @@ Program lower(Dag& dag, const std::vector<NodeId>& outputs) {
   std::vector<NodeId> order;
   std::unordered_map<NodeId, int> uses;
   std::unordered_map<NodeId, char> state;  // 1 = open, 2 = done
-  std::vector<std::pair<NodeId, std::size_t>> stack;
+  // Children with their use weight (a power ≥ 2 counts as two uses).
   const auto children = [&](NodeId id) {
     std::vector<std::pair<NodeId, int>> c;
     const Node& n = dag.node(id);
@@ -88,25 +88,30 @@ Program lower(Dag& dag, const std::vector<NodeId>& outputs) {
       for (const auto& [b, e] : p.factors(id)) c.emplace_back(b, (e >= 2 || e <= -2) ? 2 : 1);
     return c;
   };
+  struct Frame {
+    NodeId id;
+    std::vector<std::pair<NodeId, int>> children;
+    std::size_t next = 0;
+  };
+  std::vector<Frame> stack;
   for (NodeId root : outputs) {
     ++uses[root];
     if (state[root]) continue;
-    stack.push_back({root, 0});
     state[root] = 1;
+    stack.push_back({root, children(root)});
     while (!stack.empty()) {
-      auto& [id, next] = stack.back();
-      const auto c = children(id);
-      if (next < c.size()) {
-        const NodeId ch = c[next++].first;
+      Frame& f = stack.back();
+      if (f.next < f.children.size()) {
+        const NodeId ch = f.children[f.next++].first;
         if (!state[ch]) {
           state[ch] = 1;
-          stack.push_back({ch, 0});
+          stack.push_back({ch, children(ch)});  // invalidates f
         }
         continue;
       }
-      state[id] = 2;
-      order.push_back(id);
-      for (const auto& [ch, w] : c) uses[ch] += w;
+      state[f.id] = 2;
+      order.push_back(f.id);
+      for (const auto& [ch, w] : f.children) uses[ch] += w;
       stack.pop_back();
     }
   }

@@ -21,7 +21,6 @@ struct Program {
   // of the node's own (coefficient unchanged).
   std::unordered_map<NodeId, std::vector<std::pair<NodeId, int>>> factors_override;
 
-  bool is_temp(NodeId id) const { return temp_of.count(id) != 0; }
   const std::vector<std::pair<NodeId, int>>& factors(NodeId id) const {
     const auto it = factors_override.find(id);
     return it != factors_override.end() ? it->second : dag->node(id).factors;

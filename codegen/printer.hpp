@@ -4,7 +4,6 @@
 #include "layout.hpp"
 #include "lower.hpp"
 
-#include <functional>
 #include <string>
 
 namespace tfgen {
