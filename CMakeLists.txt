@@ -18,6 +18,7 @@ option(TFGEN_BUILD_TESTS "Build the tests" ON)
 option(TFGEN_BUILD_BENCH "Build the benchmarks" ON)
 
 add_subdirectory(codegen)
+add_subdirectory(runtime)
 if(TFGEN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

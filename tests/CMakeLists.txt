@@ -73,3 +73,11 @@ foreach(a1 5 -1)
     PASS_REGULAR_EXPRESSION "V ever increased +: no"
     FAIL_REGULAR_EXPRESSION "V ever increased +: yes;non-finite")
 endforeach()
+
+add_executable(tfgen_runtime_tests main_test.cpp runtime_compile_test.cpp)
+target_include_directories(tfgen_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tfgen_runtime_tests PRIVATE tfgen_runtime Catch2::Catch2)
+target_compile_definitions(tfgen_runtime_tests PRIVATE
+  TFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TFGEN_TEST_CXX_WRAPPER="${CMAKE_CURRENT_SOURCE_DIR}/fake_cxx.sh")
+add_test(NAME runtime COMMAND tfgen_runtime_tests)

@@ -1,0 +1,23 @@
+// PNG figures of a run with gnuplot (run as a separate process on a script
+// written beside the data, so the script can be rerun or edited by hand).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace tfgen::rt {
+
+struct PlotResult {
+  bool ok = false;
+  std::vector<std::string> files;  // PNGs written
+  std::string message;             // why not, when !ok
+};
+
+// Plots y and y_r, u, z_1..z_ρ and V from DIR/trajectory.csv into DIR/*.png
+// through DIR/plots.gp. `title` goes on every figure.
+PlotResult plot_run(const std::string& dir, int rho, const std::string& title);
+
+// Runs gnuplot on a script; returns an empty string or the reason it failed.
+std::string run_gnuplot(const std::string& script_path);
+
+}  // namespace tfgen::rt

@@ -1,0 +1,110 @@
+#include "record.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace tfgen::rt {
+
+TrajectoryWriter::TrajectoryWriter(const std::string& path, const ClosedLoop& loop) : loop_(loop) {
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw std::runtime_error("cannot write '" + path + "'");
+  columns_ = {"t", "y", "yr", "u"};
+  const auto names = loop.state_names();
+  for (int i = 0; i < loop.ref0(); ++i) columns_.push_back(names[i]);  // x, eta, lambda, theta_hat, rho_hat
+  for (int i = 1; i <= loop.rho(); ++i) columns_.push_back(fmt::format("z[{}]", i));
+  columns_.push_back("V");
+  for (int j = 1; j <= loop.rho(); ++j) columns_.push_back(fmt::format("yr[{}]", j));
+  std::string head;
+  for (std::size_t i = 0; i < columns_.size(); ++i) head += (i ? "," : "") + columns_[i];
+  std::fprintf(f_, "%s\n", head.c_str());
+  std::fflush(f_);
+}
+
+TrajectoryWriter::~TrajectoryWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void TrajectoryWriter::write(const double* s, const Signals& g) {
+  line_.clear();
+  auto put = [this](double v) {
+    if (!line_.empty()) line_ += ',';
+    fmt::format_to(std::back_inserter(line_), "{}", v);
+  };
+  put(g.t);
+  put(g.y);
+  put(g.yr);
+  put(g.u);
+  for (int i = 0; i < loop_.ref0(); ++i) put(s[i]);
+  for (int i = 0; i < g.z.size(); ++i) put(g.z[i]);
+  put(g.V);
+  for (int j = 1; j <= loop_.rho(); ++j) put(s[loop_.ref0() + j]);
+  line_ += '\n';
+  std::fwrite(line_.data(), 1, line_.size(), f_);
+  std::fflush(f_);
+}
+
+void RunStats::add(const ClosedLoop& loop, const double* s, const Signals& g) {
+  const double e = std::fabs(g.y - g.yr);
+  if (samples == 0) {
+    V0 = V_prev = V_max = g.V;
+    z0 = g.z.norm();
+    eps0 = g.eps.norm();
+    eps0_P = std::sqrt(g.eps.dot(loop.P() * g.eps));
+  }
+  ++samples;
+  e_inf = std::max(e_inf, e);
+  e_sq += e * e;
+  if (g.t >= tail_from - 1e-12) e_inf_tail = std::max(e_inf_tail, e);
+  u_inf = std::max(u_inf, std::fabs(g.u));
+  u_sq += g.u * g.u;
+  z_inf = std::max(z_inf, g.z.norm());
+  if (g.omega.size()) omega_inf = std::max(omega_inf, g.omega.norm());
+  const double inc = g.V - V_prev;
+  if (inc > V_max_increase) V_max_increase = inc, t_V_max_increase = g.t;
+  if (inc > V_tol) V_increased = true;
+  V_prev = V_last = g.V;
+  V_max = std::max(V_max, g.V);
+  int_z2 = s[loop.int_z2()];
+}
+
+nlohmann::json RunStats::to_json(const ClosedLoop& loop) const {
+  using nlohmann::json;
+  const double n = samples ? static_cast<double>(samples) : 1.0;
+  const Gains& G = loop.gains();
+  const double c0 = G.c.minCoeff();
+  const double lmax_Gamma = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G.Gamma).eigenvalues().maxCoeff();
+  json j;
+  j["metrics"] = {{"samples", samples},
+                  {"e_inf", e_inf},
+                  {"e_rms", std::sqrt(e_sq / n)},
+                  {"e_inf_tail", e_inf_tail < 0 ? json(nullptr) : json(e_inf_tail)},
+                  {"tail_from", tail_from},
+                  {"u_inf", u_inf},
+                  {"u_rms", std::sqrt(u_sq / n)},
+                  {"z_l2", std::sqrt(int_z2)},
+                  {"z_inf", z_inf},
+                  {"omega_inf", omega_inf}};
+  j["lyapunov"] = {{"V0", V0},
+                   {"V_final", V_last},
+                   {"V_max", V_max},
+                   {"V_increased", V_increased},
+                   {"V_tolerance", V_tol},
+                   {"largest_increase", V_max_increase},
+                   {"t_largest_increase", t_V_max_increase}};
+  // Theorem 2 (2.106), of which (2.116) is the z(0) = 0, Γ = γI case:
+  //   ‖z‖₂ ≤ sqrt(V(0) / c_0),  c_0 = min c_i.
+  // (2.121): ‖z‖∞ ≤ sqrt(2 V(0));  (2.122): ‖θ̃‖∞ ≤ sqrt(λ̄(Γ) 2 V(0)).
+  j["bounds"] = {
+      {"z_l2", {{"value", std::sqrt(V0 / c0)}, {"simulated", std::sqrt(int_z2)}, {"equation", "(2.106)/(2.116)"}}},
+      {"z_inf", {{"value", std::sqrt(2.0 * V0)}, {"simulated", z_inf}, {"equation", "(2.121)"}}},
+      {"theta_tilde_inf", {{"value", std::sqrt(lmax_Gamma * 2.0 * V0)}, {"equation", "(2.122)"}}},
+      {"c0", c0},
+      {"z0", z0},
+      {"eps0", eps0},
+      {"eps0_P", eps0_P}};
+  return j;
+}
+
+}  // namespace tfgen::rt

@@ -1,0 +1,50 @@
+// What a run leaves behind: trajectory.csv (one row per sample) and the
+// running statistics that go into summary.json, including the bounds of
+// Theorems 2 and 3 computed from V(0).
+#pragma once
+
+#include "closed_loop.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace tfgen::rt {
+
+// Streams rows; the file is flushed after every row so that a run that
+// diverges keeps what was written so far.
+class TrajectoryWriter {
+ public:
+  TrajectoryWriter(const std::string& path, const ClosedLoop& loop);
+  ~TrajectoryWriter();
+  TrajectoryWriter(const TrajectoryWriter&) = delete;
+  TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
+  void write(const double* s, const Signals& g);
+  // Column names, in order.
+  const std::vector<std::string>& columns() const { return columns_; }
+
+ private:
+  const ClosedLoop& loop_;
+  std::FILE* f_ = nullptr;
+  std::vector<std::string> columns_;
+  std::string line_;
+};
+
+struct RunStats {
+  double tail_from = 15.0;  // ‖y − y_r‖∞ is also reported over t ≥ tail_from
+  double V_tol = 0;         // an increase of V above this counts
+  long long samples = 0;
+  double e_inf = 0, e_sq = 0, e_inf_tail = -1, u_inf = 0, u_sq = 0, z_inf = 0, omega_inf = 0;
+  double V0 = 0, V_prev = 0, V_max = 0, V_last = 0, V_max_increase = 0, t_V_max_increase = 0;
+  double z0 = 0, eps0 = 0, eps0_P = 0;  // |z(0)|, |ε(0)|, |ε(0)|_P
+  double int_z2 = 0;                    // ∫|z|² dt (a state of the loop)
+  bool V_increased = false;
+
+  void add(const ClosedLoop& loop, const double* s, const Signals& g);
+  // {"metrics": ..., "lyapunov": ..., "bounds": ...}
+  nlohmann::json to_json(const ClosedLoop& loop) const;
+};
+
+}  // namespace tfgen::rt

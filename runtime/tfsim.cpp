@@ -1,0 +1,305 @@
+// tfsim: generate (or take) a tuning-functions controller, compile and load
+// it, simulate the closed loop of spec section 5, and write
+// trajectory.csv, summary.json and PNG plots. docs/runtime.md has every
+// option and column. Exit status: 0 ok, 1 the run diverged or a tool failed,
+// 2 bad input.
+#include "compile.hpp"
+#include "options.hpp"
+#include "plots.hpp"
+#include "poly.hpp"
+#include "record.hpp"
+#include "simulate.hpp"
+
+#include "generate.hpp"
+#include "spec.hpp"
+#include "version.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cln/real.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace tfgen::rt;
+
+namespace {
+
+struct Args {
+  int n = 0, rho = 0;
+  std::string known, name, header;
+  std::string plant, gains, k, init, perturb, reference = "step", disturbance;
+  bool trajectory_init = false, allow_nmp = false, no_plots = false, quiet = false;
+  std::string integrator = "adaptive";
+  double dt = 1e-3, rtol = 1e-9, atol = 1e-12, t_end = 20, sample = 0.01, bound = 1e6, tail_from = -1;
+  double ref_xi = 0.7, ref_omega = 4.9;
+  std::uint64_t seed = 1;
+  std::string out, cache, cxx;
+};
+
+// The controller and what it says about θ.
+struct Source {
+  std::string header;
+  std::map<int, double> known;  // θ index → value
+  std::vector<int> unknown;     // θ indices of θ̂, in order
+  int n = 0, m = 0;
+  json manifest;
+};
+
+Source controller_source(const Args& a) {
+  Source src;
+  if (!a.header.empty()) {
+    src.header = a.header;
+    const fs::path man = fs::path(a.header).replace_extension(".json");
+    std::ifstream f(man);
+    if (!f) throw BadInput("--header: no manifest " + man.string() + " beside the header");
+    try {
+      src.manifest = json::parse(f);
+    } catch (const json::exception& e) {
+      throw BadInput("--header: manifest " + man.string() + " is not valid JSON");
+    }
+  } else {
+    if (a.n == 0 || a.rho == 0) throw BadInput("give --n and --rho (or --header)");
+    tfgen::Spec spec;
+    try {
+      spec = tfgen::make_spec(a.n, a.rho, a.known, tfgen::DesignKind::Ideal, a.name);
+    } catch (const tfgen::SpecError& e) {
+      throw BadInput(e.what());
+    }
+    const tfgen::Generated g = tfgen::generate(spec);
+    const std::string dir = (fs::path(a.out) / "controller").string();
+    fs::create_directories(dir);
+    tfgen::write_atomically(dir, g);
+    src.header = (fs::path(dir) / g.header_file).string();
+    src.manifest = json::parse(g.manifest);
+  }
+  src.n = src.manifest.at("n");
+  src.m = src.manifest.at("m");
+  const auto& theta = src.manifest.at("theta");
+  for (std::size_t i = 0; i < theta.size(); ++i) {
+    if (theta[i].at("known").get<bool>())
+      src.known[static_cast<int>(i)] = theta[i].at("value").get<double>();
+    else
+      src.unknown.push_back(static_cast<int>(i));
+  }
+  return src;
+}
+
+json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+json plant_json(const Plant& p) {
+  json j = json::object();
+  const auto names = theta_names(p.n, p.m);
+  const Eigen::VectorXd th = p.theta();
+  for (std::size_t i = 0; i < names.size(); ++i) j[names[i]] = th[static_cast<int>(i)];
+  return j;
+}
+
+void write_json_atomically(const fs::path& path, const json& j) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << j.dump(2) << "\n";
+    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+// One simulation into `dir`; returns the exit status.
+int run_case(const Args& a, const Source& src, const LoadResult& loaded, const Plant& plant, const Gains& gains,
+             std::optional<double> kappa, const fs::path& dir) {
+  fs::create_directories(dir);
+  const int rho = src.n - src.m;
+  Reference ref;
+  ref.D = thesis_reference_filter(rho, a.ref_xi, a.ref_omega);
+  try {
+    ref.r = parse_signal(a.reference);
+  } catch (const std::exception& e) {
+    throw BadInput(e.what());
+  }
+  ref.description = a.reference;
+  Plant pl = plant;
+  if (!a.disturbance.empty()) {
+    try {
+      pl.p = parse_signal(a.disturbance);
+    } catch (const std::exception& e) {
+      throw BadInput(std::string("--disturbance: ") + e.what());
+    }
+  }
+  ClosedLoop loop(loaded.controller, pl, src.unknown, gains, ref, parse_perturb(a.perturb, loaded.controller, a.seed));
+  std::vector<double> s = loop.default_state();
+  apply_init(a.init, loop, s);
+  if (a.trajectory_init) loop.initialize_trajectory(s);
+
+  SimOptions so;
+  if (a.integrator == "rk4") so.method = Method::RK4;
+  so.t_end = a.t_end, so.dt = a.dt, so.rtol = a.rtol, so.atol = a.atol, so.sample = a.sample, so.bound = a.bound;
+
+  RunStats stats;
+  stats.tail_from = a.tail_from >= 0 ? a.tail_from : 0.75 * a.t_end;
+  TrajectoryWriter csv((dir / "trajectory.csv").string(), loop);
+  bool first = true;
+  const SimResult res = simulate(loop, s, so, [&](const double* x, const Signals& g) {
+    if (first) {
+      // V may rise by what the integrator is allowed to get wrong, no more.
+      const double scale = std::max(1.0, g.V);
+      stats.V_tol = so.method == Method::RK4 ? 1e-9 * scale : 100.0 * (so.atol + so.rtol * scale);
+      first = false;
+    }
+    stats.add(loop, x, g);
+    csv.write(x, g);
+  });
+
+  json sum;
+  sum["tfsim"] = "tfsim " TFGEN_VERSION;
+  sum["status"] = res.finished ? "ok" : "diverged";
+  if (!res.finished) sum["divergence"] = {{"t", res.failed_time}, {"signal", res.failed_signal}, {"message", res.failure}};
+  sum["controller"] = {{"name", loaded.controller.name}, {"header", fs::absolute(src.header).string()},
+                       {"shared_object", loaded.so_path}, {"key", loaded.key}, {"cache_hit", loaded.cache_hit},
+                       {"compile_seconds", loaded.compile_seconds}, {"n", src.n}, {"m", src.m}, {"rho", rho},
+                       {"q", static_cast<int>(src.unknown.size())}};
+  json known = json::object();
+  for (const auto& [i, v] : src.known) known[theta_names(src.n, src.m)[i]] = v;
+  sum["plant"] = {{"theta", plant_json(pl)}, {"known", known}, {"disturbance", a.disturbance.empty() ? json(nullptr) : json(a.disturbance)}};
+  sum["gains"] = {{"kappa", kappa ? json(*kappa) : json(nullptr)}, {"k", vec_json(gains.k)}, {"c", vec_json(gains.c)},
+                  {"d", vec_json(gains.d)}, {"gamma", gains.gamma}};
+  std::vector<std::vector<double>> G;
+  for (int i = 0; i < gains.Gamma.rows(); ++i) G.push_back(vec_json(gains.Gamma.row(i).transpose()));
+  sum["gains"]["Gamma"] = G;
+  sum["reference"] = {{"signal", a.reference}, {"filter_denominator", ref.D}, {"xi", a.ref_xi}, {"omega", a.ref_omega}};
+  json init = json::object();
+  const auto names = loop.state_names();
+  for (int i = 0; i < loop.int_z2(); ++i) init[names[i]] = s[i];
+  sum["initial_state"] = init;
+  sum["trajectory_initialization"] = a.trajectory_init;
+  sum["perturb"] = a.perturb.empty() ? json(nullptr) : json{{"spec", a.perturb}, {"seed", a.seed}};
+  sum["integrator"] = {{"method", method_name(so.method)}, {"dt", so.dt}, {"rtol", so.rtol}, {"atol", so.atol},
+                       {"t_end", so.t_end}, {"sample", so.sample}, {"bound", so.bound}};
+  sum["run"] = {{"t_stop", res.t_stop}, {"steps", res.steps}, {"evaluations", res.evaluations},
+                {"wall_seconds", res.wall_seconds},
+                {"sim_seconds_per_wall_second", res.wall_seconds > 0 ? res.t_stop / res.wall_seconds : 0.0}};
+  sum.update(stats.to_json(loop));
+  write_json_atomically(dir / "summary.json", sum);
+
+  std::vector<std::string> pngs;
+  if (!a.no_plots) {
+    const PlotResult p = plot_run(dir.string(), rho,
+                                  fmt::format("{}{}", loaded.controller.name, kappa ? fmt::format(", kappa = {}", *kappa) : ""));
+    if (!p.ok) std::fprintf(stderr, "tfsim: warning: %s\n", p.message.c_str());
+    pngs = p.files;
+  }
+  if (!a.quiet) {
+    const json& m = sum["metrics"];
+    std::printf("%s: %s, t = %g s, |y-yr|inf = %.3g (t >= %g s: %s), |u|inf = %.3g, V0 = %.4g, V increased: %s\n",
+                dir.string().c_str(), res.finished ? "ok" : "DIVERGED", res.t_stop, m["e_inf"].get<double>(),
+                stats.tail_from, stats.e_inf_tail < 0 ? "n/a" : fmt::format("{:.3g}", stats.e_inf_tail).c_str(),
+                m["u_inf"].get<double>(), stats.V0, stats.V_increased ? "yes" : "no");
+    std::printf("  files: %s/trajectory.csv, summary.json%s\n", dir.string().c_str(), pngs.empty() ? "" : ", y_yr.png, u.png, z.png, V.png");
+  }
+  if (!res.finished) {
+    std::fprintf(stderr, "tfsim: diverged: %s (output so far kept in %s)%s\n", res.failure.c_str(), dir.string().c_str(),
+                 so.method == Method::RK4 ? "; RK4 is unstable at this dt: try a smaller --dt or --integrator adaptive" : "");
+    return 1;
+  }
+  return 0;
+}
+
+int run(const Args& a) {
+  if (a.out.empty()) throw BadInput("--out DIR is required");
+  if (!(a.t_end > 0) || !(a.dt > 0) || !(a.sample > 0) || a.sample < a.dt * (1 - 1e-12))
+    throw BadInput("--t-end, --dt, --sample must be > 0 and --sample >= --dt");
+  if (!(a.rtol > 0) || !(a.atol > 0)) throw BadInput("--rtol and --atol must be > 0");
+  if (a.integrator != "rk4" && a.integrator != "adaptive") throw BadInput("--integrator must be rk4 or adaptive");
+  const Source src = controller_source(a);
+  const Plant plant = parse_plant(a.plant, src.n, src.m, src.known);
+  Poly B(plant.b.data(), plant.b.data() + plant.b.size());
+  if (!is_hurwitz(B)) {
+    if (!a.allow_nmp)
+      throw BadInput("--plant: B(s) is not Hurwitz; the design assumes a minimum-phase plant (--allow-nonminimum-phase to run anyway)");
+    std::fprintf(stderr, "tfsim: warning: B(s) is not Hurwitz; the design assumes a minimum-phase plant\n");
+  }
+  const Eigen::VectorXd k = a.k.empty() ? default_filter_gains(src.n) : parse_filter_gains(a.k, src.n);
+  const auto gains = parse_gains(a.gains, k, src.n - src.m, static_cast<int>(src.unknown.size()));
+
+  CompileOptions co;
+  co.cache_dir = a.cache;
+  co.cxx = a.cxx;
+  LoadResult loaded;
+  try {
+    loaded = load_controller(src.header, co);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tfsim: error: %s\n", e.what());
+    return 1;
+  }
+  if (!a.quiet)
+    std::printf("controller %s: %s (%s)\n", loaded.controller.name.c_str(), loaded.so_path.c_str(),
+                loaded.cache_hit ? "cached" : fmt::format("compiled in {:.2f} s", loaded.compile_seconds).c_str());
+  int status = 0;
+  for (const auto& [kappa, g] : gains) {
+    const fs::path dir = gains.size() == 1 ? fs::path(a.out) : fs::path(a.out) / fmt::format("kappa_{}", *kappa);
+    status = std::max(status, run_case(a, src, loaded, plant, g, kappa, dir));
+  }
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tfsim: simulate a tuning-functions adaptive controller in closed loop (docs/runtime.md)", "tfsim"};
+  Args a;
+  app.add_option("--n", a.n, "plant order n (generates the controller)");
+  app.add_option("--rho", a.rho, "relative degree rho");
+  app.add_option("--known", a.known, "known coefficients, e.g. a0=0");
+  app.add_option("--name", a.name, "controller name (default tf_n<n>_m<m>)");
+  app.add_option("--header", a.header, "use this generated header (and its .json manifest) instead of generating");
+  app.add_option("--plant", a.plant, "true plant coefficients, e.g. b0=1,a2=1,a1=5 (all unknown ones)")->required();
+  app.add_option("--gains", a.gains, "kappa=K (c=d=gamma=K, Gamma=K I), then c=, d=, gamma=, Gamma=, c[i]=, Gamma[i][j]=");
+  app.add_option("--k", a.k, "filter gains k1,...,kn (default: K(s) = (s+4)^n)");
+  app.add_option("--init", a.init, "initial values by name: x[1]=..,eta[2]=..,theta_hat[1]=..,rho_hat=..");
+  app.add_flag("--trajectory-init", a.trajectory_init, "set yr(0), yr'(0), ... so that z(0) = 0 ((2.112)-(2.114))");
+  app.add_option("--reference", a.reference, "signal r filtered into y_r: step, step:A, sine:A,f, file:PATH (default step)");
+  app.add_option("--ref-xi", a.ref_xi, "damping of the reference filter's factors (default 0.7)");
+  app.add_option("--ref-omega", a.ref_omega, "natural frequency of the reference filter's factors (default 4.9)");
+  app.add_option("--disturbance", a.disturbance, "output disturbance p(t): step:A, sine:A,f, file:PATH");
+  app.add_option("--perturb", a.perturb, "VAR=EPS[:random]: perturb one input of the control law (Figure 5.1)");
+  app.add_option("--seed", a.seed, "seed of the random perturbation (default 1)");
+  app.add_option("--integrator", a.integrator, "adaptive (default, Dormand-Prince 5(4)) or rk4 (fixed step)");
+  app.add_option("--dt", a.dt, "RK4 step; first step of the adaptive method (default 1e-3)");
+  app.add_option("--rtol", a.rtol, "adaptive: relative tolerance (default 1e-9)");
+  app.add_option("--atol", a.atol, "adaptive: absolute tolerance (default 1e-12)");
+  app.add_option("--t-end", a.t_end, "simulated time in s (default 20)");
+  app.add_option("--sample", a.sample, "output interval in s (default 0.01)");
+  app.add_option("--bound", a.bound, "stop when |u| or a state exceeds this (default 1e6)");
+  app.add_option("--tail-from", a.tail_from, "also report |y - yr|inf over t >= this (default 0.75 t_end)");
+  app.add_flag("--allow-nonminimum-phase", a.allow_nmp, "run even if B(s) is not Hurwitz (warns)");
+  app.add_flag("--no-plots", a.no_plots, "skip the PNG figures");
+  app.add_flag("--quiet", a.quiet, "print nothing on success");
+  app.add_option("--out", a.out, "output directory")->required();
+  app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR or ~/.cache/tfgen)");
+  app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    if (const auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
+    std::fprintf(stderr, "tfsim: error: %s\n", msg.c_str());
+    return 2;
+  }
+  try {
+    return run(a);
+  } catch (const BadInput& e) {
+    std::fprintf(stderr, "tfsim: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tfsim: error: %s\n", e.what());
+    return 1;
+  }
+}
