@@ -243,19 +243,21 @@ void ClosedLoop::initialize_trajectory(std::vector<double>& s) const {
   s[ref0()] = s[x0()] + plant_.disturbance(0.0);  // (2.112)
   for (int i = 1; i < rho(); ++i) {               // (2.113), (2.114), ...
     double& v = s[ref0() + i];
-    double v0 = 0.0, f0 = (v = v0, z_at(i));
-    double v1 = 1.0, f1 = (v = v1, z_at(i));
-    for (int it = 0; it < 20 && f1 != 0.0; ++it) {
-      if (f1 == f0 || !std::isfinite(f1))
-        throw std::runtime_error("trajectory initialization: z_" + std::to_string(i + 1) +
-                                 " does not depend on yr[" + std::to_string(i) + "] (rho_hat(0) = 0?)");
-      const double v2 = v1 - f1 * (v1 - v0) / (f1 - f0);
-      v0 = v1, f0 = f1, v1 = v2;
-      v = v1;
-      f1 = z_at(i);
-      if (std::fabs(v1 - v0) <= 1e-15 * std::max(1.0, std::fabs(v1))) break;
+    v = 0.0;
+    const double f0 = z_at(i);
+    v = 1.0;
+    const double slope = z_at(i) - f0;  // −ρ̂(0) in the ideal design
+    if (slope == 0.0 || !std::isfinite(slope) || !std::isfinite(f0))
+      throw std::runtime_error("trajectory initialization: z_" + std::to_string(i + 1) + " does not depend on yr[" +
+                               std::to_string(i) + "] (rho_hat(0) = 0?)");
+    v = -f0 / slope;
+    // Newton steps with the secant slope: nothing to do when z is affine, and
+    // they absorb the rounding of the first step.
+    for (int it = 0; it < 3; ++it) {
+      const double f = z_at(i);
+      if (f == 0.0) break;
+      v -= f / slope;
     }
-    v = v1;
   }
 }
 

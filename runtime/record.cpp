@@ -61,6 +61,8 @@ void RunStats::add(const ClosedLoop& loop, const double* s, const Signals& g) {
   u_sq += g.u * g.u;
   z_inf = std::max(z_inf, g.z.norm());
   if (g.omega.size()) omega_inf = std::max(omega_inf, g.omega.norm());
+  phi_inf = std::max(phi_inf, std::fabs(g.phi));
+  psi_inf = std::max(psi_inf, std::fabs(g.psi));
   const double inc = g.V - V_prev;
   if (inc > V_max_increase) V_max_increase = inc, t_V_max_increase = g.t;
   if (inc > V_tol) V_increased = true;
@@ -75,6 +77,14 @@ nlohmann::json RunStats::to_json(const ClosedLoop& loop) const {
   const Gains& G = loop.gains();
   const double c0 = G.c.minCoeff();
   const double lmax_Gamma = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G.Gamma).eigenvalues().maxCoeff();
+  const double d0 = 1.0 / (1.0 / G.d.array()).sum();  // 1/d_0 = Σ 1/d_i
+  // (2.126), in the a-posteriori form of its proof: from
+  //   d/dt ½|z|² ≤ −c_0|z|² + φ²/(4 d_0) + |z||ψ|
+  // and Young's inequality |z||ψ| ≤ (c_0/2)|z|² + ψ²/(2 c_0), Lemma 1 gives
+  //   |z(t)| ≤ |z(0)| e^{−c_0 t/2} + sqrt(‖φ‖∞²/(2 c_0 d_0) + ‖ψ‖∞²/c_0²).
+  // The thesis's form has no ψ: it assumes ρ̂ b̂_m = 1, which the update laws
+  // do not keep (docs/runtime.md).
+  const double z_inf_2126 = z0 + std::sqrt(phi_inf * phi_inf / (2 * c0 * d0) + psi_inf * psi_inf / (c0 * c0));
   json j;
   j["metrics"] = {{"samples", samples},
                   {"e_inf", e_inf},
@@ -99,6 +109,8 @@ nlohmann::json RunStats::to_json(const ClosedLoop& loop) const {
   j["bounds"] = {
       {"z_l2", {{"value", std::sqrt(V0 / c0)}, {"simulated", std::sqrt(int_z2)}, {"equation", "(2.106)/(2.116)"}}},
       {"z_inf", {{"value", std::sqrt(2.0 * V0)}, {"simulated", z_inf}, {"equation", "(2.121)"}}},
+      {"z_inf_2126", {{"value", z_inf_2126}, {"simulated", z_inf}, {"equation", "(2.126), with measured ‖φ‖∞ and ‖ψ‖∞"},
+                      {"phi_inf", phi_inf}, {"psi_inf", psi_inf}, {"d0", d0}}},
       {"theta_tilde_inf", {{"value", std::sqrt(lmax_Gamma * 2.0 * V0)}, {"equation", "(2.122)"}}},
       {"c0", c0},
       {"z0", z0},

@@ -37,6 +37,7 @@ struct RunStats {
   double V_tol = 0;         // an increase of V above this counts
   long long samples = 0;
   double e_inf = 0, e_sq = 0, e_inf_tail = -1, u_inf = 0, u_sq = 0, z_inf = 0, omega_inf = 0;
+  double phi_inf = 0, psi_inf = 0;  // ‖φ‖∞, ‖ψ‖∞ (closed_loop.hpp), for the (2.126) bound
   double V0 = 0, V_prev = 0, V_max = 0, V_last = 0, V_max_increase = 0, t_V_max_increase = 0;
   double z0 = 0, eps0 = 0, eps0_P = 0;  // |z(0)|, |ε(0)|, |ε(0)|_P
   double int_z2 = 0;                    // ∫|z|² dt (a state of the loop)

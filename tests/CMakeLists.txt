@@ -74,8 +74,9 @@ foreach(a1 5 -1)
     FAIL_REGULAR_EXPRESSION "V ever increased +: yes;non-finite")
 endforeach()
 
-add_executable(tfgen_runtime_tests main_test.cpp runtime_compile_test.cpp)
-target_include_directories(tfgen_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(tfgen_runtime_tests main_test.cpp runtime_compile_test.cpp runtime_loop_test.cpp)
+add_dependencies(tfgen_runtime_tests test_headers)
+target_include_directories(tfgen_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/generated ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tfgen_runtime_tests PRIVATE tfgen_runtime Catch2::Catch2)
 target_compile_definitions(tfgen_runtime_tests PRIVATE
   TFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

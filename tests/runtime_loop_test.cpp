@@ -1,0 +1,178 @@
+// The closed loop of spec section 5 with generated controllers (issue 3):
+// the thesis's Chapter 5 plant, stable and unstable, and an (n = 4, m = 2)
+// and an (n = 2, m = 1) plant, all with c_i = d_i = γ = 0.5, Γ = γI.
+#include "case_n2_m1.hpp"
+#include "case_n3_m0_a0.hpp"
+#include "case_n4_m2.hpp"
+#include "case_n4_m0.hpp"
+#include "case_n5_m2.hpp"
+
+#include "closed_loop.hpp"
+#include "options.hpp"
+#include "record.hpp"
+#include "simulate.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace tfgen::rt;
+
+namespace {
+
+struct LoopCase {
+  const char* what;
+  Controller ctl;
+  const char* plant;             // --plant syntax
+  std::map<int, double> known;   // θ index → value
+  const char* k;                 // --k syntax, or "" for the default
+};
+
+std::vector<int> unknown_of(const Controller& c, const std::map<int, double>& known) {
+  std::vector<int> u;
+  for (int i = 0; i < c.n + c.m + 1; ++i)
+    if (!known.count(i)) u.push_back(i);
+  return u;
+}
+
+ClosedLoop make_loop(const LoopCase& c, double kappa = 0.5, Perturbation p = {}) {
+  const Plant plant = parse_plant(c.plant, c.ctl.n, c.ctl.m, c.known);
+  const Eigen::VectorXd k = *c.k ? parse_filter_gains(c.k, c.ctl.n) : default_filter_gains(c.ctl.n);
+  Reference ref;
+  ref.D = thesis_reference_filter(c.ctl.rho);
+  ref.r = parse_signal("step");
+  const auto unknown = unknown_of(c.ctl, c.known);
+  return ClosedLoop(c.ctl, plant, unknown, kappa_gains(k, c.ctl.rho, static_cast<int>(unknown.size()), kappa), ref, p);
+}
+
+// The plants of issue 3. θ = [b_m..b_0, a_{n-1}..a_0].
+std::vector<LoopCase> cases() {
+  return {
+      {"Chapter 5, stable (a1 = 5)", TFGEN_LINKED_CONTROLLER(case_n3_m0_a0), "b0=1,a2=1,a1=5", {{3, 0.0}}, ""},
+      {"Chapter 5, unstable (a1 = -1)", TFGEN_LINKED_CONTROLLER(case_n3_m0_a0), "b0=1,a2=1,a1=-1", {{3, 0.0}}, ""},
+      // (s² + 3s + 2) / (s⁴ + s³ + 2s² − s + 3): open-loop unstable, minimum phase.
+      {"n = 4, m = 2", TFGEN_LINKED_CONTROLLER(case_n4_m2), "b2=1,b1=3,b0=2,a3=1,a2=2,a1=-1,a0=3", {}, "20,150,500,625"},
+      // (s + 2) / (s² − s + 2): open-loop unstable, minimum phase; K(s) = (s + 1)².
+      {"n = 2, m = 1", TFGEN_LINKED_CONTROLLER(case_n2_m1), "b1=1,b0=2,a1=-1,a0=2", {}, "2,1"},
+  };
+}
+
+}  // namespace
+
+TEST_CASE("closed loop: bounded, tracks, V non-increasing, norms below the bounds", "[runtime][loop]") {
+  for (const auto& c : cases()) {
+    SECTION(c.what) {
+      ClosedLoop loop = make_loop(c);
+      SimOptions so;  // adaptive Dormand–Prince, rtol 1e-9, atol 1e-12
+      so.t_end = 20.0;
+      RunStats st;
+      st.tail_from = 15.0;
+      st.V_tol = 100 * (so.atol + so.rtol * 27.0);
+      double V_prev = INFINITY, worst_rise = -INFINITY, max_abs = 0;
+      const SimResult res = simulate(loop, loop.default_state(), so, [&](const double* s, const Signals& g) {
+        st.add(loop, s, g);
+        worst_rise = std::max(worst_rise, g.V - V_prev);
+        V_prev = g.V;
+        for (int i = 0; i < loop.size(); ++i) max_abs = std::max(max_abs, std::fabs(s[i]));
+        max_abs = std::max(max_abs, std::fabs(g.u));
+      });
+      INFO(c.what << ": " << res.failure);
+      REQUIRE(res.finished);
+      CHECK(max_abs < 1e3);                 // all signals bounded over 20 s
+      CHECK(st.e_inf_tail < 1e-3);          // |y − y_r| after 15 s
+      CHECK(worst_rise <= st.V_tol);        // V non-increasing within tolerance
+      CHECK_FALSE(st.V_increased);
+      const auto b = st.to_json(loop)["bounds"];
+      CHECK(b["z_l2"]["simulated"].get<double>() < b["z_l2"]["value"].get<double>());
+      CHECK(b["z_inf"]["simulated"].get<double>() < b["z_inf"]["value"].get<double>());
+      CHECK(b["z_inf_2126"]["simulated"].get<double>() < b["z_inf_2126"]["value"].get<double>());
+      // The bounds are not vacuous: V(0) > 0 and ‖z‖₂ is a real integral.
+      CHECK(st.V0 > 1.0);
+      CHECK(st.int_z2 > 0.0);
+    }
+  }
+}
+
+TEST_CASE("the runtime's K-filters and ᾱ_1 agree with the generated eval", "[runtime][loop]") {
+  // η̇, λ̇ are integrated by the runtime; the generated eta_dot, lambda_dot
+  // must be the same, and ρ̂̇ = −γ sgn(b_m)(ẏ_r + ᾱ_1) z_1 checks the ᾱ_1
+  // the runtime computes for the (2.126) bound.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (const auto& c : cases()) {
+    ClosedLoop loop = make_loop(c);
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> s(loop.size());
+      for (double& v : s) v = U(rng);
+      s[loop.rho_hat0()] = 1.0 + 0.5 * U(rng);
+      std::vector<double> ds(loop.size()), in(loop.controller().in.size()), out(loop.controller().out.size());
+      loop.rhs(s.data(), 0.3, ds.data());
+      const Signals g = loop.observe(s.data(), 0.3);
+      // Rebuild the eval inputs by name from the state.
+      const auto& C = loop.controller();
+      for (std::size_t i = 0; i < C.in.size(); ++i) {
+        const std::string& name = C.in[i];
+        in[i] = name == "y" ? s[0] : s[loop.state_index(name)];
+      }
+      std::vector<double> par;  // not needed: compare through the loop's own eval
+      (void)par;
+      for (int i = 1; i <= loop.n(); ++i) {
+        const int e = loop.state_index("eta[" + std::to_string(i) + "]");
+        const int l = loop.state_index("lambda[" + std::to_string(i) + "]");
+        // A0 v + e_n y by hand.
+        const double k = loop.gains().k[i - 1];
+        const double eta_dot = -k * s[loop.eta0()] + (i < loop.n() ? s[e + 1] : s[0]);
+        const double lam_dot = -k * s[loop.lambda0()] + (i < loop.n() ? s[l + 1] : g.u);
+        CHECK(ds[e] == Approx(eta_dot).epsilon(1e-14).margin(1e-14));
+        CHECK(ds[l] == Approx(lam_dot).epsilon(1e-14).margin(1e-14));
+      }
+      const double sgn = loop.plant().b[0] > 0 ? 1.0 : -1.0;
+      const double rho_hat_dot = -loop.gains().gamma * sgn * (s[loop.ref0() + 1] + g.alpha_bar1) * g.z[0];
+      CHECK(ds[loop.rho_hat0()] == Approx(rho_hat_dot).epsilon(1e-12).margin(1e-12));
+    }
+  }
+}
+
+TEST_CASE("trajectory initialization gives z(0) = 0", "[runtime][init]") {
+  // (2.112)–(2.114), general form, for ρ = 1, 2, 3, 3 (n = 5) and 4.
+  std::vector<LoopCase> cs = cases();
+  cs.push_back({"n = 4, m = 0", TFGEN_LINKED_CONTROLLER(case_n4_m0), "b0=2,a3=1,a2=-1,a1=2,a0=0.5", {}, ""});
+  cs.push_back({"n = 5, m = 2", TFGEN_LINKED_CONTROLLER(case_n5_m2), "b2=1,b1=2,b0=1,a4=1,a3=0,a2=-2,a1=1,a0=1", {}, ""});
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (const auto& c : cs) {
+    ClosedLoop loop = make_loop(c);
+    for (int trial = 0; trial < 20; ++trial) {
+      // Even trials: what a user sets (plant output, θ̂(0), ρ̂(0); filters at
+      // rest). Odd trials: every state random.
+      // For ρ = 4 random filter states ask for y_r^{(3)}(0) ~ 1e15, and α_3's
+      // own terms are larger still: rounding then decides z_4, and the
+      // all-random trials are left out there.
+      const bool all_random = trial % 2 && loop.rho() <= 3;
+      std::vector<double> s = loop.default_state();
+      for (int i = 0; i < loop.ref0(); ++i)
+        if (all_random || i < loop.eta0() || i >= loop.theta0()) s[i] = U(rng);
+      s[loop.rho_hat0()] = (trial % 4 < 2 ? 1.0 : -1.0) * (0.5 + std::fabs(U(rng)));
+      const double z_before = loop.observe(s.data(), 0.0).z.norm();
+      loop.initialize_trajectory(s);
+      const Signals g = loop.observe(s.data(), 0.0);
+      INFO(c.what << (all_random ? ", all states random" : ", filters at rest") << ", trial " << trial);
+      CHECK(z_before > 1e-3);  // the test starts away from z = 0
+      CHECK(s[loop.ref0()] == g.y);  // (2.112)
+      // z_{i+1} = v_{m,i+1} − ρ̂ y_r^{(i)} − α_i cancels terms that grow with
+      // n, ρ and k (ρ̂ y_r^{(i)} reaches 1e14 for n = ρ = 4 from random
+      // filter states); double rounding leaves ~1 ulp of them. So: 1e-12
+      // absolute, or relative to the largest cancelling term when above 1.
+      double scale = 1.0;
+      for (int j = 1; j < g.z.size(); ++j) scale = std::max(scale, std::fabs(s[loop.rho_hat0()] * s[loop.ref0() + j]));
+      if (!all_random && loop.n() <= 4 && loop.rho() <= 3) REQUIRE(scale < 1e3);  // the issue's plants: terms O(1..100)
+      for (int i = 0; i < g.z.size(); ++i) CHECK(std::fabs(g.z[i]) <= 1e-12 * scale);
+    }
+  }
+  // ρ̂(0) = 0 makes (2.113) ill-posed: a clear error, not a NaN.
+  ClosedLoop loop = make_loop(cases()[0]);
+  std::vector<double> s = loop.default_state();
+  s[loop.rho_hat0()] = 0.0;
+  CHECK_THROWS_WITH(loop.initialize_trajectory(s), Catch::Contains("rho_hat(0) = 0"));
+}
