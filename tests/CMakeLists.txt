@@ -82,3 +82,4 @@ target_compile_definitions(tfgen_runtime_tests PRIVATE
   TFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TFGEN_TEST_CXX_WRAPPER="${CMAKE_CURRENT_SOURCE_DIR}/fake_cxx.sh")
 add_test(NAME runtime COMMAND tfgen_runtime_tests)
+add_test(NAME tfsim_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tfsim_cli.sh $<TARGET_FILE:tfsim> ${CMAKE_CURRENT_SOURCE_DIR}/fake_cxx.sh)

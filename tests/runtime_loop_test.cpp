@@ -176,3 +176,61 @@ TEST_CASE("trajectory initialization gives z(0) = 0", "[runtime][init]") {
   s[loop.rho_hat0()] = 0.0;
   CHECK_THROWS_WITH(loop.initialize_trajectory(s), Catch::Contains("rho_hat(0) = 0"));
 }
+
+namespace {
+
+// u sampled every 1 ms over 4 s on Chapter 5's plant (a1 = 5).
+std::vector<double> u_of_run(double kappa, const Perturbation& p) {
+  ClosedLoop loop = make_loop(cases()[0], kappa, p);
+  SimOptions so;
+  so.method = Method::RK4;  // κ = 2 needs dt ≈ 2e-5 with RK4; 1e-5 is safe
+  so.dt = 1e-5;
+  so.sample = 1e-3;
+  so.t_end = 4.0;
+  std::vector<double> u;
+  const SimResult res = simulate(loop, loop.default_state(), so, [&](const double*, const Signals& g) { u.push_back(g.u); });
+  REQUIRE(res.finished);
+  return u;
+}
+
+// Mean squared second difference of u: its energy above ~100 Hz, where a
+// smooth control law has essentially none.
+double hf_energy(const std::vector<double>& u) {
+  double e = 0;
+  for (std::size_t i = 2; i < u.size(); ++i) e += std::pow(u[i] - 2 * u[i - 1] + u[i - 2], 2);
+  return e / static_cast<double>(u.size() - 2);
+}
+
+double max_abs(const std::vector<double>& u) {
+  double m = 0;
+  for (double v : u) m = std::max(m, std::fabs(v));
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("Figure 5.1: a 1e-7 perturbation of eta[1] is harmless at kappa = 0.5 and corrupts u at kappa = 2",
+          "[runtime][figure5.1]") {
+  // Chapter 5's constant perturbation ε(t) = 1e-7, added to η_1 at every
+  // evaluation of the control law in closed loop.
+  Perturbation p;
+  p.slot = "eta[1]";
+  p.eps = 1e-7;
+  const auto u05 = u_of_run(0.5, {}), u2 = u_of_run(2.0, {});
+  const auto v05 = u_of_run(0.5, p), v2 = u_of_run(2.0, p);
+  REQUIRE(u05.size() == v05.size());
+  REQUIRE(u2.size() == v2.size());
+  double dev05 = 0, dev2 = 0;  // max_t |ũ − u| / max_t |u|
+  for (std::size_t i = 0; i < u05.size(); ++i) dev05 = std::max(dev05, std::fabs(v05[i] - u05[i]));
+  for (std::size_t i = 0; i < u2.size(); ++i) dev2 = std::max(dev2, std::fabs(v2[i] - u2[i]));
+  dev05 /= max_abs(u05);
+  dev2 /= max_abs(u2);
+  const double hf05 = hf_energy(v05), hf2 = hf_energy(v2);
+  INFO("HF energy of u: " << hf05 << " (kappa 0.5), " << hf2 << " (kappa 2); deviation " << dev05 << ", " << dev2);
+  CHECK(hf2 >= 100 * hf05);    // the criterion
+  CHECK(dev2 >= 100 * dev05);  // and the same in the size of the corruption
+  // κ = 0.5: the high-frequency part of u stays below 1e-3 of its size;
+  // κ = 2: above 10 % of it (visibly corrupted).
+  CHECK(std::sqrt(hf05) < 1e-3 * max_abs(u05));
+  CHECK(std::sqrt(hf2) > 0.1 * max_abs(u2));
+}

@@ -1,0 +1,196 @@
+#!/usr/bin/env bash
+# tfsim's command line: bad input (exit 2, one "tfsim: error:" line naming the
+# problem), the compile cache, divergence (exit 1, output kept) and the files
+# of a normal run.
+# Usage: tfsim_cli.sh PATH/TO/tfsim PATH/TO/fake_cxx.sh
+set -u
+tfsim=$1
+fake_cxx=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+CACHE=$tmp/cache
+OUT=$tmp/out
+fails=0
+
+pass() { echo "PASS: $*"; }
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# check NAME COMMAND...: PASS if the command succeeds, FAIL otherwise.
+check() {
+  local name=$1; shift
+  if "$@"; then pass "$name"; else fail "$name"; fi
+}
+
+# The base command of the bad-input cases, as option/value pairs ("" = flag).
+base_opts=(--n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --t-end 0.1
+           --no-plots "" --quiet "" --cache "$CACHE" --out "$OUT/x")
+
+# build_args OVERRIDES...: sets ARGS to the base command with each override
+# applied. "--opt VALUE" replaces --opt's value (or adds it), a bare "--flag"
+# is added, and "!--opt" drops --opt from the base.
+build_args() {
+  local -a opts=("${base_opts[@]}")
+  local i j name value found
+  while [ $# -gt 0 ]; do
+    name=$1; shift
+    if [ "${name:0:1}" = "!" ]; then
+      for ((j = 0; j < ${#opts[@]}; j += 2)); do
+        [ "${opts[j]}" = "${name:1}" ] && opts[j]="" && opts[j+1]=""
+      done
+      continue
+    fi
+    value=""
+    if [ $# -gt 0 ] && [ "${1:0:2}" != "--" ] && [ "${1:0:1}" != "!" ]; then value=$1; shift; fi
+    found=0
+    for ((j = 0; j < ${#opts[@]}; j += 2)); do
+      if [ "${opts[j]}" = "$name" ]; then opts[j+1]=$value; found=1; fi
+    done
+    [ $found -eq 1 ] || opts+=("$name" "$value")
+  done
+  ARGS=()
+  for ((i = 0; i < ${#opts[@]}; i += 2)); do
+    [ -n "${opts[i]}" ] || continue
+    ARGS+=("${opts[i]}")
+    # A flag has an empty value; an option with a value keeps it.
+    case "${opts[i]}" in --no-plots|--quiet|--allow-nonminimum-phase|--trajectory-init) ;; *) ARGS+=("${opts[i+1]}") ;; esac
+  done
+}
+
+# run_tfsim OVERRIDES...: runs the base command with the overrides; sets RC,
+# output in $tmp/stdout and $tmp/stderr.
+run_tfsim() {
+  build_args "$@"
+  "$tfsim" "${ARGS[@]}" >"$tmp/stdout" 2>"$tmp/stderr"
+  RC=$?
+}
+
+# expect_error NAME KEYWORD OVERRIDES...: exit status 2, exactly one line on
+# stderr, starting with "tfsim: error:" and containing KEYWORD (a fixed
+# string; empty = any).
+expect_error() {
+  local name=$1 keyword=$2; shift 2
+  run_tfsim "$@"
+  local lines why=""
+  lines=$(wc -l <"$tmp/stderr")
+  [ "$RC" -eq 2 ] || why+=" exit status $RC (expected 2);"
+  [ "$lines" -eq 1 ] || why+=" $lines lines on stderr (expected 1);"
+  head -n 1 "$tmp/stderr" | grep -q '^tfsim: error:' || why+=" stderr does not start with 'tfsim: error:';"
+  [ -z "$keyword" ] || grep -qF -- "$keyword" "$tmp/stderr" || why+=" stderr lacks '$keyword';"
+  if [ -z "$why" ]; then
+    pass "$name -> $(head -n 1 "$tmp/stderr")"
+  else
+    fail "$name:$why stderr: $(cat "$tmp/stderr")"
+  fi
+}
+
+# summary_has FILE KEY VALUE: the pretty-printed summary.json has a line
+# '"KEY": VALUE' (VALUE as JSON text, e.g. true or "ok").
+summary_has() { grep -sqE "^ *\"$2\": $3,?\$" "$1"; }
+
+# is_png FILE: non-empty and starts with the PNG signature 89 50 4E 47 0D 0A 1A 0A.
+is_png() {
+  [ -s "$1" ] && [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]
+}
+
+# csv_rectangular FILE: every line has as many comma-separated fields as the header.
+csv_rectangular() {
+  [ -r "$1" ] && awk -F, 'NR == 1 { n = NF } NF != n { bad = 1 } END { exit bad || NR < 2 }' "$1"
+}
+
+# header_starts_with FILE TEXT: the first line of FILE starts with TEXT.
+header_starts_with() { [[ "$(head -n 1 "$1" 2>/dev/null)" == "$2"* ]]; }
+
+# header_contains FILE COLUMNS: the CSV header has COLUMNS (comma-separated), adjacent and in order.
+header_contains() {
+  local header
+  header=$(head -n 1 "$1" 2>/dev/null)
+  [[ ",$header," == *",$2,"* ]]
+}
+
+# summary_has_key FILE KEY [SECTION]: KEY is a top-level key of summary.json
+# (2-space indent), or a key of the top-level object SECTION (4-space indent).
+summary_has_key() {
+  if [ $# -lt 3 ]; then
+    grep -sqE "^  \"$2\": " "$1"
+  else
+    sed -n "/^  \"$3\": {/,/^  }/p" "$1" 2>/dev/null | grep -qE "^    \"$2\": "
+  fi
+}
+
+echo "== 1. bad input"
+expect_error "K(s) not Hurwitz"        "Hurwitz"                --k 1,-1,1
+expect_error "wrong number of k gains" "expected 3"             --k 1,2
+expect_error "c = 0"                   "c[1] must be > 0"       --gains c=0
+expect_error "d < 0"                   "d[1]"                   --gains d=-1
+expect_error "gamma = 0"               "gamma"                  --gains gamma=0
+expect_error "kappa < 0"               "kappa"                  --gains kappa=-1
+expect_error "Gamma not pos. definite" "positive definite"      --gains 'Gamma[1][2]=5'
+expect_error "unknown gain"            "unknown gain"           --gains foo=1
+expect_error "b_m = 0"                 "nonzero"                --plant b0=0,a2=1,a1=5
+expect_error "missing coefficient"     "missing coefficient a1" --plant b0=1,a2=1
+expect_error "malformed number"        "not a finite number"    --plant b0=1,a2=1,a1=abc
+expect_error "contradicts --known"     "known"                  --plant b0=1,a2=1,a1=5,a0=2
+expect_error "not a coefficient"       "not a coefficient"      --plant b0=1,a2=1,a1=5,z9=1
+nmp=(--n 3 --rho 1 --plant b2=1,b1=-1,b0=1,a2=1,a1=1,a0=1 '!--known')
+expect_error "non-minimum phase"       "minimum-phase"          "${nmp[@]}"
+run_tfsim "${nmp[@]}" --allow-nonminimum-phase
+if { [ "$RC" -eq 0 ] || [ "$RC" -eq 1 ]; } && grep -q "warning" "$tmp/stderr"; then
+  pass "non-minimum phase with --allow-nonminimum-phase -> exit $RC, $(grep -m1 warning "$tmp/stderr")"
+else
+  fail "non-minimum phase with --allow-nonminimum-phase: exit status $RC (expected 0 or 1), stderr: $(cat "$tmp/stderr")"
+fi
+expect_error "unknown --init state"    "no state"               --init 'foo[1]=1'
+expect_error "unknown --perturb input" "not an input"           --perturb 'eta[9]=1e-7'
+expect_error "bad --integrator"        "rk4 or adaptive"        --integrator euler
+expect_error "rho > n"                 ""                       --n 3 --rho 4
+run_tfsim '!--out'
+if [ "$RC" -eq 2 ]; then pass "missing --out -> $(head -n 1 "$tmp/stderr")"
+else fail "missing --out: exit status $RC (expected 2), stderr: $(cat "$tmp/stderr")"; fi
+
+echo "== 2. compile cache"
+LOG=$tmp/cxx.log
+: >"$LOG"
+cache_args=(--cache "$tmp/cache2" --cxx "$fake_cxx" --out "$OUT/cache")
+FAKE_CXX_LOG=$LOG run_tfsim "${cache_args[@]}"
+check "first run exits 0 (got $RC)" [ "$RC" -eq 0 ]
+check "first run calls the compiler once ($(wc -l <"$LOG") line(s) in the log)" [ "$(wc -l <"$LOG")" -eq 1 ]
+check "first run: \"cache_hit\": false" summary_has "$OUT/cache/summary.json" cache_hit false
+rm -f "$OUT/cache/summary.json"
+FAKE_CXX_LOG=$LOG run_tfsim "${cache_args[@]}"
+check "second run exits 0 (got $RC)" [ "$RC" -eq 0 ]
+check "second run does not call the compiler ($(wc -l <"$LOG") line(s) in the log)" [ "$(wc -l <"$LOG")" -eq 1 ]
+check "second run: \"cache_hit\": true" summary_has "$OUT/cache/summary.json" cache_hit true
+
+echo "== 3. divergence"
+div=$OUT/div
+run_tfsim --gains kappa=2 --integrator rk4 --dt 1e-4 --t-end 1 --out "$div"
+check "diverging run exits 1 (got $RC)" [ "$RC" -eq 1 ]
+check "stderr has a 'diverged' line naming 't = ' and '--dt'" \
+  grep -q 'diverged.*t = .*--dt' "$tmp/stderr"
+check "summary.json has \"status\": \"diverged\"" summary_has "$div/summary.json" status '"diverged"'
+check "trajectory.csv header starts with t,y,yr,u,x[1]" \
+  header_starts_with "$div/trajectory.csv" "t,y,yr,u,x[1]"
+check "trajectory.csv keeps the rows before the divergence (>= 2 lines)" \
+  [ "$(cat "$div/trajectory.csv" 2>/dev/null | wc -l)" -ge 2 ]
+
+echo "== 4. normal run"
+norm=$OUT/normal
+run_tfsim --t-end 1 '!--quiet' --out "$norm"
+check "normal run exits 0 (got $RC)" [ "$RC" -eq 0 ]
+expected="t,y,yr,u,x[1],x[2],x[3],eta[1],eta[2],eta[3],lambda[1],lambda[2],lambda[3]"
+expected+=",theta_hat[1],theta_hat[2],theta_hat[3],rho_hat,z[1],z[2],z[3],V"
+check "trajectory.csv header has the columns $expected" header_contains "$norm/trajectory.csv" "$expected"
+check "every trajectory.csv row has as many fields as the header" csv_rectangular "$norm/trajectory.csv"
+for key in bounds metrics lyapunov integrator gains plant; do
+  check "summary.json has key \"$key\"" summary_has_key "$norm/summary.json" "$key"
+done
+check "summary.json has key \"V_increased\" (in \"lyapunov\")" summary_has_key "$norm/summary.json" V_increased lyapunov
+plots=$OUT/plots
+run_tfsim '!--no-plots' --out "$plots"
+check "run with plots exits 0 (got $RC)" [ "$RC" -eq 0 ]
+for png in y_yr.png u.png z.png V.png; do
+  check "$png is a non-empty PNG file" is_png "$plots/$png"
+done
+
+echo
+if [ $fails -eq 0 ]; then echo "all tfsim CLI checks pass"; else echo "$fails tfsim CLI check(s) failed"; fi
+exit $((fails > 0))
