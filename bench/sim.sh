@@ -51,10 +51,10 @@ echo "    tfsim ${loop[*]} --gains kappa=2 --t-end 4 ${common[*]}      # adaptiv
 echo "    tfsim ${loop[*]} --gains kappa=0.5 --t-end 4 ${common[*]}    # cold (fresh mktemp -d cache) then warm (same cache), 5 pairs"
 echo
 
-run "${rk4[@]}" --t-end 1   # untimed: fills the shared cache
+run "${loop[@]}" --gains kappa=0.5 --integrator rk4 --t-end 1 "${common[@]}"   # untimed: fills the cache
 
-echo "| loop | output every | sim s per wall s, best of 7 | median of 7 | steps | evaluations | goal |"
-echo "|---|---|---|---|---|---|---|"
+echo "| loop | output every | runs | sim s per wall s, best | median | steps | evaluations | goal |"
+echo "|---|---|---|---|---|---|---|---|"
 for s in 0.01 0.001 1; do
   vals=()
   for rep in 1 2 3 4 5 6 7; do
@@ -65,7 +65,7 @@ for s in 0.01 0.001 1; do
   met=$(awk "BEGIN{print ($best > 2000) ? \"> 2000: met\" : \"> 2000: not met\"}")
   case $s in 0.01) label="10 ms (default)";; 0.001) label="1 ms";; 1) label="1 s";; esac
   steps=$(get steps "$tmp/out/summary.json"); evals=$(get evaluations "$tmp/out/summary.json")
-  printf "| RK4, dt = 1e-3, kappa = 0.5, 200 s | %s | %.0f | %.0f | %s | %s | %s |\n" "$label" "$best" "$med" "$steps" "$evals" "$met"
+  printf "| RK4, dt = 1e-3, kappa = 0.5, 200 s | %s | 7 | %.0f | %.0f | %s | %s | %s |\n" "$label" "$best" "$med" "$steps" "$evals" "$met"
 done
 for kt in "0.5 20" "2 4"; do
   read -r kappa tend <<< "$kt"
@@ -74,29 +74,34 @@ for kt in "0.5 20" "2 4"; do
     run "${loop[@]}" --gains kappa=$kappa --t-end $tend "${common[@]}"
     vals+=("$(get sim_seconds_per_wall_second "$tmp/out/summary.json")")
   done
-  printf "| Dormand-Prince (default), kappa = %s, %s s | 10 ms (default) | %.0f | %.0f | %s | %s | - |\n" "$kappa" "$tend" \
-    "$(stat_max "${vals[@]}")" "$(stat_median "${vals[@]}")" \
-    "$(get steps "$tmp/out/summary.json")" "$(get evaluations "$tmp/out/summary.json")"
+  steps=$(get steps "$tmp/out/summary.json"); evals=$(get evaluations "$tmp/out/summary.json")
+  printf "| Dormand-Prince (default), kappa = %s, %s s | 10 ms (default) | 5 | %.0f | %.0f | %s | %s | - |\n" "$kappa" "$tend" \
+    "$(stat_max "${vals[@]}")" "$(stat_median "${vals[@]}")" "$steps" "$evals"
 done
 echo
 
 # Start-up: whole process, wall time from date +%s.%N around the command.
 start=("${loop[@]}" --gains kappa=0.5 --t-end 4 "${common[@]}")
-timed() {  # timed CACHE EXPECTED_HIT -> prints "seconds compile_seconds"
+# timed CACHE EXPECTED_HIT: sets $secs (wall) and $compile (compile_seconds)
+timed() {
   rm -rf "$tmp/out"
   local t0 t1 hit
   t0=$(date +%s.%N)
   "$tfsim" "${start[@]}" --out "$tmp/out" --cache "$1"
   t1=$(date +%s.%N)
   hit=$(get cache_hit "$tmp/out/summary.json")
-  [ "$hit" = "$2" ] || { echo "sim.sh: expected \"cache_hit\": $2, got $hit (cache $1)" >&2; exit 1; }
-  echo "$(awk "BEGIN{printf \"%.3f\", $t1 - $t0}") $(get compile_seconds "$tmp/out/summary.json")"
+  if [ "$hit" != "$2" ]; then
+    echo "sim.sh: expected \"cache_hit\": $2, got \"cache_hit\": $hit (cache $1)" >&2
+    exit 1
+  fi
+  secs=$(awk "BEGIN{printf \"%.3f\", $t1 - $t0}")
+  compile=$(get compile_seconds "$tmp/out/summary.json")
 }
 cold=(); warm=(); comp=()
 for rep in 1 2 3 4 5; do
-  c=$(mktemp -d "$tmp/cold.XXXXXX")
-  read -r secs cs <<< "$(timed "$c" false)"; cold+=("$secs"); comp+=("$cs")
-  read -r secs cs <<< "$(timed "$c" true)"; warm+=("$secs")
+  c=$(mktemp -d "$tmp/cold.XXXXXX")   # fresh, empty cache
+  timed "$c" false; cold+=("$secs"); comp+=("$compile")
+  timed "$c" true; warm+=("$secs")
 done
 echo "| start (whole process, t_end = 4 s, adaptive) | wall s, min of 5 | median of 5 | compile_seconds (summary.json), min / median |"
 echo "|---|---|---|---|"

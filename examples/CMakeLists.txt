@@ -1,4 +1,4 @@
-# Closed-loop simulation of the checked-in n = rho = 3 (a0 known) controller.
-add_executable(closed_loop closed_loop.cpp)
-target_include_directories(closed_loop PRIVATE ${PROJECT_SOURCE_DIR}/generated)
-target_compile_options(closed_loop PRIVATE -O2)
+# The runtime library with a checked-in controller linked at build time.
+add_executable(linked_closed_loop linked_closed_loop.cpp)
+target_include_directories(linked_closed_loop PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(linked_closed_loop PRIVATE tfgen_runtime)

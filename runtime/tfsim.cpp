@@ -200,6 +200,11 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
                 dir.string().c_str(), res.finished ? "ok" : "DIVERGED", res.t_stop, m["e_inf"].get<double>(),
                 stats.tail_from, stats.e_inf_tail < 0 ? "n/a" : fmt::format("{:.3g}", stats.e_inf_tail).c_str(),
                 m["u_inf"].get<double>(), stats.V0, stats.V_increased ? "yes" : "no");
+    const json& b = sum["bounds"];
+    std::printf("  bounds: ||z||_2 = %.4g <= %.4g (2.106); ||z||_inf = %.4g <= %.4g (2.121), <= %.4g (2.126)\n",
+                b["z_l2"]["simulated"].get<double>(), b["z_l2"]["value"].get<double>(),
+                b["z_inf"]["simulated"].get<double>(), b["z_inf"]["value"].get<double>(),
+                b["z_inf_2126"]["value"].get<double>());
     std::printf("  files: %s/trajectory.csv, summary.json%s\n", dir.string().c_str(), pngs.empty() ? "" : ", y_yr.png, u.png, z.png, V.png");
   }
   if (!res.finished) {

@@ -4,16 +4,18 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc)" --target tfgen closed_loop
+cmake --build build -j"$(nproc)" --target tfgen tfsim
 out=runs/main
 mkdir -p "$out"
 echo "== generate: tfgen --n 3 --rho 3 --known a0=0 --out $out/ctl"
 build/codegen/tfgen --n 3 --rho 3 --known a0=0 --out "$out/ctl" --stats
-echo "== compile: the generated header with -O2 into the closed-loop simulator"
-g++ -std=c++17 -O2 -Wall -Wextra -Werror -DTFGEN_CONTROLLER_HEADER="\"tf_n3_m0.hpp\"" \
-    -DTFGEN_CONTROLLER_NS=tf_n3_m0 -I"$out/ctl" examples/closed_loop.cpp -o "$out/closed_loop"
 for a1 in 5 -1; do
-  echo "== simulate: plant b0 / (s (s^2 + s + $a1)), kappa = 0.5, RK4 dt = 1e-3, 20 s"
-  "$out/closed_loop" --a1 "$a1" --csv "$out/trajectory_a1_$a1.csv"
+  echo "== compile + simulate: plant b0 / (s (s^2 + s + $a1)), kappa = 0.5, 20 s"
+  build/runtime/tfsim --header "$out/ctl/tf_n3_m0.hpp" --plant b0=1,a2=1,a1="$a1" \
+    --gains kappa=0.5 --t-end 20 --out "$out/a1_$a1"
 done
-echo "== report: trajectories in $out/trajectory_a1_*.csv (columns t,y,yr,u,z1,z2,z3,V)"
+echo "== report"
+for a1 in 5 -1; do
+  d=$out/a1_$a1
+  echo "a1 = $a1: $d/summary.json, $d/trajectory.csv; plots $d/y_yr.png $d/u.png $d/z.png $d/V.png"
+done

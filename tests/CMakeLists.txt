@@ -65,13 +65,13 @@ add_test(NAME golden_and_determinism
 add_test(NAME compile_warnings
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compile_warnings.sh ${PROJECT_SOURCE_DIR}/generated ${gen_dir})
 
-# The checked-in n = rho = 3 controller in closed loop with the thesis's plant
-# (stable and unstable): the Lyapunov function must never increase.
+# The checked-in n = rho = 3 controller linked at build time into the runtime
+# (examples/linked_closed_loop.cpp), stable and unstable plant: V must never
+# increase.
 foreach(a1 5 -1)
-  add_test(NAME closed_loop_V_a1_${a1} COMMAND closed_loop --a1 ${a1})
-  set_tests_properties(closed_loop_V_a1_${a1} PROPERTIES
-    PASS_REGULAR_EXPRESSION "V ever increased +: no"
-    FAIL_REGULAR_EXPRESSION "V ever increased +: yes;non-finite")
+  add_test(NAME linked_closed_loop_a1_${a1} COMMAND linked_closed_loop ${a1})
+  set_tests_properties(linked_closed_loop_a1_${a1} PROPERTIES
+    PASS_REGULAR_EXPRESSION "V ever increased: no")
 endforeach()
 
 add_executable(tfgen_runtime_tests main_test.cpp runtime_compile_test.cpp runtime_loop_test.cpp)

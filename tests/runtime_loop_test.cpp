@@ -94,6 +94,26 @@ TEST_CASE("closed loop: bounded, tracks, V non-increasing, norms below the bound
   }
 }
 
+TEST_CASE("the closed-loop checks can fail", "[runtime][loop]") {
+  // A controller that sees a wrong θ̂_1 (a constant 0.3 added to its input)
+  // is no longer certified by V: the monitor must notice, although the loop
+  // still tracks. A 1e-4 offset in η_1 also costs the tracking.
+  for (const auto& [slot, eps, tracks] : {std::tuple{"theta_hat[1]", 0.3, true}, std::tuple{"eta[1]", 1e-4, false}}) {
+    Perturbation p;
+    p.slot = slot;
+    p.eps = eps;
+    ClosedLoop loop = make_loop(cases()[0], 0.5, p);
+    SimOptions so;
+    RunStats st;
+    st.V_tol = 100 * (so.atol + so.rtol * 27.0);
+    const SimResult res = simulate(loop, loop.default_state(), so, [&](const double* s, const Signals& g) { st.add(loop, s, g); });
+    INFO(slot);
+    REQUIRE(res.finished);
+    CHECK(st.V_increased);
+    CHECK((st.e_inf_tail < 1e-3) == tracks);
+  }
+}
+
 TEST_CASE("the runtime's K-filters and ᾱ_1 agree with the generated eval", "[runtime][loop]") {
   // η̇, λ̇ are integrated by the runtime; the generated eta_dot, lambda_dot
   // must be the same, and ρ̂̇ = −γ sgn(b_m)(ẏ_r + ᾱ_1) z_1 checks the ᾱ_1
