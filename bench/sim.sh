@@ -13,7 +13,7 @@ tfsim=${1:-$root/build/runtime/tfsim}
 [ -x "$tfsim" ] || { echo "sim.sh: $tfsim is not executable" >&2; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-loop=(--n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5)
+loop=(--n 3 --rho 3 --known a0=0 --plant "b0=1,a2=1,a1=5")
 common=(--no-plots --quiet)
 rk4=("${loop[@]}" --gains kappa=0.5 --integrator rk4 --dt 1e-3 --t-end 200 "${common[@]}")
 warmcache=$tmp/cache   # shared by the throughput runs: compiled once, then hit
@@ -57,7 +57,7 @@ echo "| loop | output every | runs | sim s per wall s, best | median | steps | e
 echo "|---|---|---|---|---|---|---|---|"
 for s in 0.01 0.001 1; do
   vals=()
-  for rep in 1 2 3 4 5 6 7; do
+  for _ in 1 2 3 4 5 6 7; do
     run "${rk4[@]}" --sample $s
     vals+=("$(get sim_seconds_per_wall_second "$tmp/out/summary.json")")
   done
@@ -70,8 +70,8 @@ done
 for kt in "0.5 20" "2 4"; do
   read -r kappa tend <<< "$kt"
   vals=()
-  for rep in 1 2 3 4 5; do
-    run "${loop[@]}" --gains kappa=$kappa --t-end $tend "${common[@]}"
+  for _ in 1 2 3 4 5; do
+    run "${loop[@]}" --gains "kappa=$kappa" --t-end "$tend" "${common[@]}"
     vals+=("$(get sim_seconds_per_wall_second "$tmp/out/summary.json")")
   done
   steps=$(get steps "$tmp/out/summary.json"); evals=$(get evaluations "$tmp/out/summary.json")
@@ -98,7 +98,7 @@ timed() {
   compile=$(get compile_seconds "$tmp/out/summary.json")
 }
 cold=(); warm=(); comp=()
-for rep in 1 2 3 4 5; do
+for _ in 1 2 3 4 5; do
   c=$(mktemp -d "$tmp/cold.XXXXXX")   # fresh, empty cache
   timed "$c" false; cold+=("$secs"); comp+=("$compile")
   timed "$c" true; warm+=("$secs")

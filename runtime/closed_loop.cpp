@@ -7,6 +7,18 @@ namespace tfgen::rt {
 
 namespace {
 std::string idx(const char* base, int i) { return std::string(base) + "[" + std::to_string(i) + "]"; }
+
+std::vector<std::string> make_state_names(int n, int q, int n_ref) {
+  std::vector<std::string> v;
+  for (int i = 1; i <= n; ++i) v.push_back(idx("x", i));
+  for (int i = 1; i <= n; ++i) v.push_back(idx("eta", i));
+  for (int i = 1; i <= n; ++i) v.push_back(idx("lambda", i));
+  for (int i = 1; i <= q; ++i) v.push_back(idx("theta_hat", i));
+  v.push_back("rho_hat");
+  for (int j = 0; j < n_ref; ++j) v.push_back(idx("yr", j));
+  v.push_back("int_z2");
+  return v;
+}
 }  // namespace
 
 Gains kappa_gains(const Eigen::VectorXd& k, int rho, int q, double kappa) {
@@ -58,9 +70,9 @@ ClosedLoop::ClosedLoop(const Controller& ctl, Plant plant, std::vector<int> unkn
   A0_ = make_A0(gains_.k);
   P_ = lyapunov_P(A0_);
   Gamma_inv_ = gains_.Gamma.inverse();
-  const Eigen::VectorXd theta = plant_.theta();
+  theta_ = plant_.theta();
   theta_u_.resize(qq);
-  for (int i = 0; i < qq; ++i) theta_u_[i] = theta[unknown_[i]];
+  for (int i = 0; i < qq; ++i) theta_u_[i] = theta_[unknown_[i]];
 
   // Parameters, by slot name.
   par_.assign(ctl_.par.size(), 0.0);
@@ -91,22 +103,13 @@ ClosedLoop::ClosedLoop(const Controller& ctl, Plant plant, std::vector<int> unkn
   if (!perturb_.slot.empty()) perturb_slot_ = ctl_.in_slot(perturb_.slot);
   in_.assign(ctl_.in.size(), 0.0);
   out_.assign(ctl_.out.size(), 0.0);
+  names_ = make_state_names(n, qq, ref_.order());
 }
 
-std::vector<std::string> ClosedLoop::state_names() const {
-  std::vector<std::string> v;
-  for (int i = 1; i <= n(); ++i) v.push_back(idx("x", i));
-  for (int i = 1; i <= n(); ++i) v.push_back(idx("eta", i));
-  for (int i = 1; i <= n(); ++i) v.push_back(idx("lambda", i));
-  for (int i = 1; i <= q(); ++i) v.push_back(idx("theta_hat", i));
-  v.push_back("rho_hat");
-  for (int j = 0; j < ref_.order(); ++j) v.push_back(idx("yr", j));
-  v.push_back("int_z2");
-  return v;
-}
+
 
 int ClosedLoop::state_index(const std::string& name) const {
-  const auto names = state_names();
+  const auto& names = state_names();
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == name) return static_cast<int>(i);
   return -1;
@@ -163,19 +166,21 @@ void ClosedLoop::rhs(const double* s, double t, double* ds) {
   ds[int_z2_] = z2;
 }
 
-Eigen::VectorXd ClosedLoop::x_hat(const double* s) const {
+void ClosedLoop::powers(const double* v, Eigen::MatrixXd& out) const {
+  // Columns v, A0 v, ..., A0^n v, with (A0 w)_i = −k_i w_1 + w_{i+1}.
+  const int nn = n();
+  out.resize(nn, nn + 1);
+  for (int i = 0; i < nn; ++i) out(i, 0) = v[i];
+  for (int j = 0; j < nn; ++j)
+    for (int i = 0; i < nn; ++i) out(i, j + 1) = -gains_.k[i] * out(0, j) + (i + 1 < nn ? out(i + 1, j) : 0.0);
+}
+
+Eigen::VectorXd ClosedLoop::x_hat() const {
   // x̂ = −A0^n η − Σ_i a_i A0^i η + Σ_j b_j A0^j λ   ((2.14), Ξ, ξ, v_j of spec section 2)
   const int nn = n(), m = plant_.m;
-  const Eigen::Map<const Eigen::VectorXd> eta(s + eta0(), nn), lambda(s + lambda0(), nn);
-  Eigen::VectorXd Aeta = eta, Alam = lambda, xh = Eigen::VectorXd::Zero(nn);
-  for (int i = 0; i <= nn; ++i) {
-    // Aeta = A0^i η, Alam = A0^i λ
-    const double a_i = i < nn ? plant_.a[nn - 1 - i] : 1.0;  // A(s) is monic
-    xh -= a_i * Aeta;
-    if (i <= m) xh += plant_.b[m - i] * Alam;
-    Aeta = A0_ * Aeta;
-    Alam = A0_ * Alam;
-  }
+  Eigen::VectorXd xh = -eta_pow_.col(nn);
+  for (int i = 0; i < nn; ++i) xh -= plant_.a[nn - 1 - i] * eta_pow_.col(i);
+  for (int j = 0; j <= m; ++j) xh += plant_.b[m - j] * lam_pow_.col(j);
   return xh;
 }
 
@@ -183,9 +188,14 @@ Signals ClosedLoop::observe(const double* s, double t) {
   Signals g;
   g.t = t;
   double* out = out_.data();
-  eval(s, t, /*perturbed=*/true, out);
-  g.u = out[o_u_];
-  eval(s, t, /*perturbed=*/false, out);
+  if (perturb_slot_ >= 0) {  // u as applied; z from the true inputs
+    eval(s, t, /*perturbed=*/true, out);
+    g.u = out[o_u_];
+    eval(s, t, /*perturbed=*/false, out);
+  } else {
+    eval(s, t, /*perturbed=*/false, out);
+    g.u = out[o_u_];
+  }
   g.y = s[x0()] + plant_.disturbance(t);
   g.yr = s[ref0()];
   g.z.resize(rho());
@@ -193,7 +203,9 @@ Signals ClosedLoop::observe(const double* s, double t) {
 
   const int nn = n(), m = plant_.m;
   const Eigen::Map<const Eigen::VectorXd> x(s + x0(), nn), th(s + theta0(), q());
-  g.eps = x - x_hat(s);
+  powers(s + eta0(), eta_pow_);
+  powers(s + lambda0(), lam_pow_);
+  g.eps = x - x_hat();
   // V of spec section 5.
   const Eigen::VectorXd th_t = theta_u_ - th;
   const double rho_t = 1.0 / plant_.b[0] - s[rho_hat0()];
@@ -203,20 +215,19 @@ Signals ClosedLoop::observe(const double* s, double t) {
 
   // ω over all of θ (spec section 2; row 2 is absent when n = 1), then
   // restricted to the unknown entries.
-  const Eigen::Map<const Eigen::VectorXd> eta(s + eta0(), nn), lambda(s + lambda0(), nn);
-  auto row2 = [nn](const Eigen::VectorXd& v) { return nn >= 2 ? v[1] : 0.0; };
-  Eigen::VectorXd full(nn + m + 1);
-  Eigen::VectorXd v = lambda;
-  for (int j = 0; j <= m; ++j, v = A0_ * v) full[m - j] = row2(v);  // b_j ↔ v_{j,2}
-  Eigen::VectorXd e = eta;
-  for (int i = 0; i < nn; ++i, e = A0_ * e) full[m + 1 + (nn - 1 - i)] = -row2(e);  // a_i ↔ −(A0^i η)_2
+  auto row2 = [nn](const Eigen::MatrixXd& M, int col) { return nn >= 2 ? M(1, col) : 0.0; };
+  Eigen::VectorXd& full = omega_full_;
+  full.resize(nn + m + 1);
+  for (int j = 0; j <= m; ++j) full[m - j] = row2(lam_pow_, j);                   // b_j ↔ v_{j,2}
+  for (int i = 0; i < nn; ++i) full[m + 1 + (nn - 1 - i)] = -row2(eta_pow_, i);  // a_i ↔ −(A0^i η)_2
   full[m + 1] -= g.y;
-  const double xi2 = -row2(e);  // e = A0^n η now; ξ = −A0^n η
+  const double xi2 = -row2(eta_pow_, nn);  // ξ = −A0^n η
   g.omega.resize(q());
   for (int i = 0; i < q(); ++i) g.omega[i] = full[unknown_[i]];
 
   // θ̂ over all of θ: known entries carry their (true) values.
-  Eigen::VectorXd th_full = plant_.theta();
+  Eigen::VectorXd& th_full = theta_full_;
+  th_full = theta_;
   for (int i = 0; i < q(); ++i) th_full[unknown_[i]] = th[i];
   const Gains& G = gains_;
   g.alpha_bar1 = -(G.c[0] + G.d[0]) * g.z[0] - xi2 - full.tail(nn + m).dot(th_full.tail(nn + m));

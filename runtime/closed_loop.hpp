@@ -77,7 +77,7 @@ class ClosedLoop {
   int ref0() const { return rho_hat0() + 1; }
   int int_z2() const { return int_z2_; }
   // Names of the state entries, as the slot names of spec section 7.
-  std::vector<std::string> state_names() const;
+  const std::vector<std::string>& state_names() const { return names_; }
   // Index of a state entry by name (x[1], eta[2], theta_hat[1], rho_hat,
   // yr[0], ...); −1 when absent.
   int state_index(const std::string& name) const;
@@ -106,7 +106,8 @@ class ClosedLoop {
  private:
   void fill_inputs(const double* s, double t, double* in) const;
   void eval(const double* s, double t, bool perturbed, double* out);
-  Eigen::VectorXd x_hat(const double* s) const;  // (2.14) x̂ = ξ + Ωᵀθ
+  void powers(const double* v, Eigen::MatrixXd& out) const;  // [v, A0 v, ..., A0^n v]
+  Eigen::VectorXd x_hat() const;  // (2.14) x̂ = ξ + Ωᵀθ, from eta_pow_, lam_pow_
 
   Controller ctl_;
   Plant plant_;
@@ -118,13 +119,17 @@ class ClosedLoop {
   std::mt19937_64 rng_;
   int int_z2_ = 0;
   Eigen::MatrixXd A0_, P_, Gamma_inv_;
-  Eigen::VectorXd theta_u_;
+  Eigen::VectorXd theta_u_, theta_;
+  // Workspace of observe().
+  Eigen::MatrixXd eta_pow_, lam_pow_;
+  Eigen::VectorXd omega_full_, theta_full_;
   std::vector<double> par_;
   std::vector<double> in_, out_;
   // Slots.
   int s_y_, s_rho_hat_, o_u_, o_rho_hat_dot_;
   std::vector<int> s_yr_, s_eta_, s_lambda_, s_theta_, o_theta_dot_, o_z_;
   std::size_t evals_ = 0;
+  std::vector<std::string> names_;
 };
 
 // P A0 + A0ᵀ P = −I (Kronecker form); A0 Hurwitz.

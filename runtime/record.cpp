@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,8 +11,9 @@ namespace tfgen::rt {
 TrajectoryWriter::TrajectoryWriter(const std::string& path, const ClosedLoop& loop) : loop_(loop) {
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error("cannot write '" + path + "'");
+  std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
   columns_ = {"t", "y", "yr", "u"};
-  const auto names = loop.state_names();
+  const auto& names = loop.state_names();
   for (int i = 0; i < loop.ref0(); ++i) columns_.push_back(names[i]);  // x, eta, lambda, theta_hat, rho_hat
   for (int i = 1; i <= loop.rho(); ++i) columns_.push_back(fmt::format("z[{}]", i));
   columns_.push_back("V");
@@ -28,9 +30,12 @@ TrajectoryWriter::~TrajectoryWriter() {
 
 void TrajectoryWriter::write(const double* s, const Signals& g) {
   line_.clear();
-  auto put = [this](double v) {
-    if (!line_.empty()) line_ += ',';
-    fmt::format_to(std::back_inserter(line_), "{}", v);
+  auto put = [this](double v) {  // shortest round-trip form
+    char buf[32];
+    char* p = buf;
+    if (line_.size()) *p++ = ',';
+    p = std::to_chars(p, buf + sizeof buf, v).ptr;
+    line_.append(buf, p);
   };
   put(g.t);
   put(g.y);
@@ -40,10 +45,11 @@ void TrajectoryWriter::write(const double* s, const Signals& g) {
   for (int i = 0; i < g.z.size(); ++i) put(g.z[i]);
   put(g.V);
   for (int j = 1; j <= loop_.rho(); ++j) put(s[loop_.ref0() + j]);
-  line_ += '\n';
+  line_.push_back('\n');
   std::fwrite(line_.data(), 1, line_.size(), f_);
-  std::fflush(f_);
 }
+
+void TrajectoryWriter::flush() { std::fflush(f_); }
 
 void RunStats::add(const ClosedLoop& loop, const double* s, const Signals& g) {
   const double e = std::fabs(g.y - g.yr);

@@ -5,6 +5,7 @@
 
 #include "closed_loop.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -13,8 +14,8 @@
 
 namespace tfgen::rt {
 
-// Streams rows; the file is flushed after every row so that a run that
-// diverges keeps what was written so far.
+// Streams rows through a 64 KiB buffer; flush() (and the destructor) write
+// it out, so a run that stops on divergence keeps every row written so far.
 class TrajectoryWriter {
  public:
   TrajectoryWriter(const std::string& path, const ClosedLoop& loop);
@@ -22,6 +23,7 @@ class TrajectoryWriter {
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
   void write(const double* s, const Signals& g);
+  void flush();
   // Column names, in order.
   const std::vector<std::string>& columns() const { return columns_; }
 
@@ -29,7 +31,7 @@ class TrajectoryWriter {
   const ClosedLoop& loop_;
   std::FILE* f_ = nullptr;
   std::vector<std::string> columns_;
-  std::string line_;
+  fmt::memory_buffer line_;
 };
 
 struct RunStats {

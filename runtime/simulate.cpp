@@ -20,7 +20,7 @@ namespace {
 
 // The first signal that is not finite or out of bound, or empty.
 std::string check(const ClosedLoop& loop, const double* s, const Signals& g, double bound) {
-  const auto names = loop.state_names();
+  const auto& names = loop.state_names();
   auto bad = [bound](double v) { return !std::isfinite(v) || std::fabs(v) > bound; };
   auto what = [bound](double v) { return std::isfinite(v) ? fmt::format("|{}| exceeds the bound {}", v, bound) : std::string("is not finite"); };
   for (int i = 0; i < loop.size(); ++i)

@@ -155,6 +155,7 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
     stats.add(loop, x, g);
     csv.write(x, g);
   });
+  csv.flush();
 
   json sum;
   sum["tfsim"] = "tfsim " TFGEN_VERSION;
@@ -174,7 +175,7 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
   sum["gains"]["Gamma"] = G;
   sum["reference"] = {{"signal", a.reference}, {"filter_denominator", ref.D}, {"xi", a.ref_xi}, {"omega", a.ref_omega}};
   json init = json::object();
-  const auto names = loop.state_names();
+  const auto& names = loop.state_names();
   for (int i = 0; i < loop.int_z2(); ++i) init[names[i]] = s[i];
   sum["initial_state"] = init;
   sum["trajectory_initialization"] = a.trajectory_init;
