@@ -9,12 +9,15 @@
 
 #include "closed_loop.hpp"
 #include "options.hpp"
+#include "poly.hpp"
 #include "record.hpp"
 #include "simulate.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 using namespace tfgen::rt;
@@ -253,4 +256,52 @@ TEST_CASE("Figure 5.1: a 1e-7 perturbation of eta[1] is harmless at kappa = 0.5 
   // κ = 2: above 10 % of it (visibly corrupted).
   CHECK(std::sqrt(hf05) < 1e-3 * max_abs(u05));
   CHECK(std::sqrt(hf2) > 0.1 * max_abs(u2));
+}
+
+TEST_CASE("reference signals, the reference filter and the output disturbance", "[runtime][reference]") {
+  CHECK(parse_signal("step")(3.0) == 1.0);
+  CHECK(parse_signal("step:2.5")(0.0) == 2.5);
+  CHECK(parse_signal("sine:2,0.25")(1.0) == Approx(2.0));  // 2 sin(2π · 0.25 · 1)
+  const std::string path = (std::filesystem::temp_directory_path() / "tfgen_ref_test.csv").string();
+  {
+    std::ofstream f(path);
+    f << "t,r\n0,0\n1,2\n3,0\n";
+  }
+  const auto r = parse_signal("file:" + path);
+  CHECK(r(-1.0) == 0.0);
+  CHECK(r(0.5) == Approx(1.0));
+  CHECK(r(2.0) == Approx(1.0));
+  CHECK(r(9.0) == 0.0);
+  {
+    std::ofstream f(path);
+    f << "t,r\n0,0\n1,x\n";
+  }
+  CHECK_THROWS_WITH(parse_signal("file:" + path), Catch::Contains(":3"));  // names the line
+  std::filesystem::remove(path);
+  CHECK_THROWS(parse_signal("ramp"));
+  CHECK_THROWS(parse_signal("sine:1"));
+
+  // Chapter 5's filter 1/(p1 p2) has unit DC gain and order 4; ρ = 4 gets
+  // order 6 (≥ ρ + 1).
+  const Poly D = thesis_reference_filter(3);
+  REQUIRE(D.size() == 5);
+  CHECK(D[4] == Approx(std::pow(4.9, 4)));
+  CHECK(thesis_reference_filter(4).size() == 7);
+  CHECK(is_hurwitz(D));
+
+  // y = x_1 + p(t): the law and the filters see the disturbed output.
+  LoopCase c = cases()[0];
+  ClosedLoop clean = make_loop(c);
+  Plant plant = parse_plant(c.plant, 3, 0, c.known);
+  plant.p = parse_signal("step:0.1");
+  Reference ref;
+  ref.D = thesis_reference_filter(3);
+  ref.r = parse_signal("step");
+  ClosedLoop disturbed(c.ctl, plant, {0, 1, 2}, clean.gains(), ref);
+  std::vector<double> s = disturbed.default_state(), ds(disturbed.size());
+  s[0] = 0.3;
+  CHECK(disturbed.observe(s.data(), 0.0).y == Approx(0.4));
+  disturbed.rhs(s.data(), 0.0, ds.data());
+  CHECK(ds[disturbed.eta0() + 2] == Approx(0.4));  // η̇_3 = −k_3 η_1 + y
+  CHECK(ds[disturbed.x0()] == Approx(-1.0 * 0.3));  // ẋ_1 = x_2 − a_2 x_1: the plant sees x_1
 }
