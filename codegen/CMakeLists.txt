@@ -2,7 +2,8 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 
 set(TFGEN_TEMPLATES
   ${PROJECT_SOURCE_DIR}/templates/controller.hpp.in
-  ${PROJECT_SOURCE_DIR}/templates/manifest.json.in)
+  ${PROJECT_SOURCE_DIR}/templates/manifest.json.in
+  ${PROJECT_SOURCE_DIR}/templates/sensitivity.hpp.in)
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/templates_embedded.cpp)
 string(REPLACE ";" "|" templates_arg "${TFGEN_TEMPLATES}")
 add_custom_command(
@@ -15,6 +16,7 @@ add_custom_command(
 
 add_library(tfgen_codegen STATIC
   dag.cpp spec.cpp layout.cpp design.cpp lower.cpp printer.cpp render.cpp generate.cpp
+  sensitivity.cpp
   ${embedded})
 target_include_directories(tfgen_codegen PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -1,10 +1,13 @@
 // tfgen: command-line front end of the generator.
 #include "generate.hpp"
+#include "sensitivity.hpp"
 #include "version.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -24,6 +27,68 @@ int fail(const std::string& message) {
   return 2;
 }
 
+// "eta1" → "eta[1]", "theta_hat2" → "theta_hat[2]"; other names unchanged.
+std::string slot_name(const std::string& s) {
+  std::size_t d = s.size();
+  while (d > 0 && std::isdigit(static_cast<unsigned char>(s[d - 1]))) --d;
+  if (d == 0 || d == s.size() || s.find('[') != std::string::npos) return s;
+  return s.substr(0, d) + "[" + s.substr(d) + "]";
+}
+
+std::vector<cln::cl_RA> filter_gains(const std::string& text, int n) {
+  std::vector<cln::cl_RA> k;
+  if (text.empty()) {  // K(s) = (s + 4)^n, the runtime's default
+    cln::cl_RA binom = 1;
+    for (int i = 1; i <= n; ++i) {
+      binom = binom * (n - i + 1) / i;
+      k.push_back(binom * cln::expt(cln::cl_RA(4), i));
+    }
+    return k;
+  }
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    k.push_back(tfgen::parse_rational(text.substr(start, comma - start)));
+    start = comma + 1;
+  }
+  if (static_cast<int>(k.size()) != n) throw tfgen::SpecError(fmt::format("--k: expected {} comma-separated gains", n));
+  return k;
+}
+
+int run_sensitivity(const tfgen::Spec& spec, const std::string& which, const std::string& k_text,
+                    const std::string& format, const std::string& out, bool degrees_only) {
+  tfgen::SensitivityOptions opt;
+  opt.k = filter_gains(k_text, spec.n);
+  opt.leading = !degrees_only;
+  std::vector<std::string> inputs;
+  if (which == "all") inputs = tfgen::sensitivity_inputs(spec);
+  else inputs.push_back(slot_name(which));
+  std::vector<tfgen::Sensitivity> results;
+  for (const auto& x : inputs) results.push_back(tfgen::analyze_sensitivity(spec, x, opt));
+  // The code for every ν_ij, one header per input.
+  for (const auto& s : results) {
+    if (degrees_only) break;
+    const tfgen::SensitivityCode code = tfgen::sensitivity_code(spec, s.input);
+    tfgen::Generated g;
+    g.header_file = code.name + ".hpp";
+    g.header = code.header;
+    g.manifest_file = code.name + ".json";
+    g.manifest = tfgen::sensitivity_json(s) + "\n";
+    tfgen::write_atomically(out, g);
+  }
+  for (const auto& s : results) {
+    if (format == "json") {
+      std::printf("%s\n", tfgen::sensitivity_json(s).c_str());
+      continue;
+    }
+    std::printf("%s: I = %d (degree in eps), J = %d (degree in kappa)\n", s.input.c_str(), s.I, s.J);
+    for (std::size_t i = 0; i < s.j_range.size(); ++i)
+      std::printf("  eps^%zu: kappa^%d .. kappa^%d\n", i + 1, s.j_range[i].first, s.j_range[i].second);
+    if (!degrees_only) std::printf("  nu_{1,%d} = %s\n", s.J, s.leading_text.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -31,6 +96,8 @@ int main(int argc, char** argv) {
   int n = 0, rho = 0, m = -1;
   std::string known, out = ".", name, design = "ideal";
   bool stats = false, version = false;
+  std::string sensitivity, k_text, format = "text";
+  bool degrees_only = false;
   app.add_option("--n", n, "plant order n >= 1 (e.g. --n 3)");
   app.add_option("--rho", rho, "relative degree 1 <= rho <= n (e.g. --rho 3); or give --m");
   app.add_option("--m", m, "degree of B(s), 0 <= m < n; rho = n - m (e.g. --n 4 --m 2)");
@@ -41,6 +108,14 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "controller name, a C identifier (default: tf_n<n>_m<m>; e.g. --name plant_ctl)");
   app.add_option("--design", design, "ideal (spec section 3, default) or robust (spec section 4; not yet available)");
   app.add_flag("--stats", stats, "print generation statistics as one JSON line on stdout, including the\noperation count of u and the update laws alone (e.g. --stats)");
+  app.add_option("--sensitivity", sensitivity,
+                 "analyse the control law's sensitivity to one input (spec section 6): eta1 or\n"
+                 "eta[1], y, lambda2, theta_hat3, rho_hat, or all; prints the degrees of (5.20)\n"
+                 "and nu_{1,J}, writes NAME_sens_<input>.hpp evaluating every nu_ij (e.g.\n"
+                 "--sensitivity eta1 --k 3,3,1)");
+  app.add_option("--k", k_text, "filter gains k1,...,kn for --sensitivity (default: K(s) = (s+4)^n)");
+  app.add_option("--format", format, "--sensitivity output: text (default) or json");
+  app.add_flag("--degrees-only", degrees_only, "--sensitivity: degrees and ranges only, no nu_{1,J} and no code");
   app.add_flag("--version", version, "print the version and exit");
   app.footer(fmt::format("Largest supported sizes: n <= {}, rho <= {}. Exit status 2 on bad input.",
                          tfgen::kMaxN, tfgen::kMaxRho));
@@ -68,6 +143,15 @@ int main(int argc, char** argv) {
   else if (design == "robust") kind = tfgen::DesignKind::Robust;
   else return fail("--design '" + design + "' is not 'ideal' or 'robust'");
   if (kind == tfgen::DesignKind::Robust) return fail("--design robust is not implemented yet (issue 5)");
+  if (format != "text" && format != "json") return fail("--format '" + format + "' is not 'text' or 'json'");
+  if (!sensitivity.empty()) {
+    try {
+      return run_sensitivity(tfgen::make_spec(n, rho, known, kind, name), sensitivity, k_text, format, out,
+                             degrees_only);
+    } catch (const std::exception& e) {
+      return fail(e.what());
+    }
+  }
   try {
     const auto t0 = std::chrono::steady_clock::now();
     const tfgen::Spec spec = tfgen::make_spec(n, rho, known, kind, name);

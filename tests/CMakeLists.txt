@@ -43,6 +43,25 @@ endforeach()
 string(APPEND registry "#include \"compiled_case.hpp\"\nnamespace tfgen_test {\ninline const CompiledCase kCases[] = {\n${table}};\n}\n")
 file(WRITE ${gen_dir}/cases.hpp.new "${registry}")
 configure_file(${gen_dir}/cases.hpp.new ${gen_dir}/cases.hpp COPYONLY)
+# Sensitivity code (spec section 6) for three (case, input, k) triples.
+foreach(c "n3_m0_a0|3|3|a0=0|eta1|eta_1|3,3,1" "n4_m2|4|2||theta_hat2|theta_hat_2|5,9,7,2" "n2_m1|2|1||y|y|3,2")
+  string(REPLACE "|" ";" f "${c}")
+  list(GET f 0 id)
+  list(GET f 1 n)
+  list(GET f 2 rho)
+  list(GET f 3 known)
+  list(GET f 4 x)
+  list(GET f 5 xname)
+  list(GET f 6 k)
+  set(args --n ${n} --rho ${rho} --name case_${id} --out ${gen_dir} --sensitivity ${x} --k ${k})
+  if(known)
+    list(APPEND args --known ${known})
+  endif()
+  add_custom_command(OUTPUT ${gen_dir}/case_${id}_sens_${xname}.hpp
+    COMMAND $<TARGET_FILE:tfgen> ${args} > ${gen_dir}/case_${id}_sens_${xname}.txt
+    DEPENDS tfgen VERBATIM)
+  list(APPEND gen_headers ${gen_dir}/case_${id}_sens_${xname}.hpp)
+endforeach()
 add_custom_target(test_headers DEPENDS ${gen_headers})
 
 add_executable(tfgen_tests
@@ -50,13 +69,14 @@ add_executable(tfgen_tests
   dag_test.cpp
   eval_test.cpp
   lyapunov_test.cpp
-  hand_test.cpp)
+  hand_test.cpp
+  sensitivity_test.cpp)
 add_dependencies(tfgen_tests test_headers)
 target_include_directories(tfgen_tests PRIVATE ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tfgen_tests PRIVATE tfgen_codegen Catch2::Catch2)
 # The generated code is compiled with the optimiser off: it is large and the
 # test checks numbers, not speed.
-set_source_files_properties(eval_test.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+set_source_files_properties(eval_test.cpp sensitivity_test.cpp PROPERTIES COMPILE_OPTIONS "-O1")
 
 add_test(NAME unit COMMAND tfgen_tests)
 add_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:tfgen>)
