@@ -407,8 +407,13 @@ SensitivityCode sensitivity_code(const Spec& spec, const std::string& input, con
         bool all_scalar = scalar(id);
         for (const auto& [t, a] : n.terms) all_scalar = all_scalar && scalar(t);
         if (all_scalar) {
-          std::string e = literal(n.coef, style);
-          for (const auto& [t, a] : n.terms) e += fmt::format(" + {} * w[{}]", literal(a, style), at.at(t).off);
+          std::string e = n.coef == 0 ? "" : literal(n.coef, style);
+          for (const auto& [t, a] : n.terms) {
+            const std::string v = fmt::format("w[{}]", at.at(t).off);
+            const Rational mag = a < 0 ? Rational(-a) : a;
+            const std::string term = mag == 1 ? v : literal(mag, style) + " * " + v;
+            e += e.empty() ? (a < 0 ? "-" : "") + term : (a < 0 ? " - " : " + ") + term;
+          }
           body += fmt::format("  {} = {};\n", W, e);
           break;
         }
@@ -424,8 +429,8 @@ SensitivityCode sensitivity_code(const Spec& spec, const std::string& input, con
         bool all_scalar = scalar(id);
         for (NodeId b : f) all_scalar = all_scalar && scalar(b);
         if (all_scalar) {
-          std::string e = literal(n.coef, style);
-          for (NodeId b : f) e += fmt::format(" * w[{}]", at.at(b).off);
+          std::string e = n.coef == 1 ? "" : n.coef == -1 ? "-" : literal(n.coef, style) + " * ";
+          for (std::size_t l = 0; l < f.size(); ++l) e += fmt::format("{}w[{}]", l ? " * " : "", at.at(f[l]).off);
           body += fmt::format("  {} = {};\n", W, e);
           break;
         }

@@ -7,6 +7,6 @@ tfgen=${TFGEN:-build/codegen/tfgen}
 rm -f generated/*.hpp generated/*.json
 while read -r args; do
   [ -z "$args" ] && continue
-  "$tfgen" $args --out generated
+  "$tfgen" $args --out generated >/dev/null
 done < generated/CASES
 ls generated

@@ -34,6 +34,10 @@ expect_error "could not be converted|invalid|--n" --n three --rho 3
 expect_error "not 'ideal' or 'robust'" --n 3 --rho 3 --design fancy
 expect_error "not a C identifier" --n 3 --rho 3 --name 3abc
 expect_error "contradicts" --n 3 --rho 2 --m 0
+expect_error "not an input of the control law" --n 3 --rho 3 --sensitivity zeta1
+expect_error "expected 3" --n 3 --rho 3 --sensitivity eta1 --k 1,2
+expect_error "malformed number" --n 3 --rho 3 --sensitivity eta1 --k 1,x,2
+expect_error "not 'text' or 'json'" --n 3 --rho 3 --sensitivity eta1 --format xml
 # An output path that cannot be written: a regular file in the way.
 touch "$tmp/file"
 "$tfgen" --n 2 --rho 2 --out "$tmp/file/sub" 2>"$tmp/stderr"; rc=$?

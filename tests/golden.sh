@@ -7,8 +7,8 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fails=0
 while read -r args; do
   [ -z "$args" ] && continue
-  $tfgen $args --out "$tmp/a" || { echo "FAIL: tfgen $args"; fails=$((fails+1)); continue; }
-  $tfgen $args --out "$tmp/b"
+  $tfgen $args --out "$tmp/a" >/dev/null || { echo "FAIL: tfgen $args"; fails=$((fails+1)); continue; }
+  $tfgen $args --out "$tmp/b" >/dev/null
 done < "$golden/CASES"
 if ! diff -r "$tmp/a" "$tmp/b" >/dev/null; then echo "FAIL: two runs differ"; fails=$((fails+1)); else echo "ok: two runs are byte-identical"; fi
 for f in "$tmp"/a/*; do
