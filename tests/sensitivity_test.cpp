@@ -231,3 +231,33 @@ TEST_CASE("sensitivity input errors", "[sensitivity]") {
   opt.k = {1, 2};
   CHECK_THROWS_WITH(analyze_sensitivity(spec_of(3, 3, "a0=0"), "eta[1]", opt), Catch::Contains("expected 3"));
 }
+
+TEST_CASE("with k = (12.26, 62.5, 135), nu_{1,12} is the thesis's (5.21)", "[sensitivity]") {
+  // The thesis does not state its filter gains. The coefficients of
+  // ν_{1,12} are polynomials in k (θ̂_3: 256 k_2; θ̂_2: −256 (k_1 k_2 − k_3);
+  // constant: 256 (k_1 (k_1 k_2 − k_3) − k_2²)), and (5.21) gives
+  // k ≈ (12.26, 62.5, 135). With it all nine printed coefficients agree
+  // within 0.5 % (to the three digits printed, but −8.08e7 for −8.07e7); the sign of
+  // the (y − y_r) η_1 term is the opposite of (5.21)'s. The exact fit above
+  // confirms ours, so we take the thesis's sign for a misprint.
+  SensitivityOptions opt;
+  opt.k = {Rational(613) / 50, Rational(125) / 2, 135};
+  const Sensitivity s = analyze_sensitivity(spec_of(3, 3, "a0=0"), "eta[1]", opt);
+  std::map<std::string, double> c;
+  for (const Monomial& m : s.leading) {
+    std::string key;
+    for (const auto& [name, e] : m.powers)
+      if (name != "rho_hat") key += name + (e > 1 ? "^" + std::to_string(e) : "") + " ";
+    c[key] = m.coeff;
+  }
+  auto three_digits = [](double ours, double thesis) { return std::fabs(ours - thesis) <= 0.005 * std::fabs(thesis); };  // 0.5 %
+  CHECK(three_digits(c[""], 9.81e5));
+  CHECK(three_digits(c["theta_hat[2] "], -1.62e5));
+  CHECK(three_digits(c["theta_hat[3] "], 1.60e4));
+  CHECK(three_digits(c["y^2 "], 2.26e6));
+  CHECK(three_digits(c["y yr[0] "], -3.23e6));
+  CHECK(three_digits(c["yr[0]^2 "], 9.70e5));
+  CHECK(three_digits(c["y eta[1] "], +8.24e8));  // (5.21): −8.24e8 (y − y_r) η_1
+  CHECK(three_digits(c["y eta[2] "], -8.07e7));  // ours −8.08e7 when rounded
+  CHECK(three_digits(c["y eta[3] "], -1.28e5));
+}
