@@ -205,7 +205,12 @@ NodeId Dag::diff(NodeId f, std::uint32_t v) {
       result = zero_;
       break;
     case Kind::Var:
-      result = one_;
+      if (n.var == v) {
+        result = one_;
+      } else {  // a function variable
+        const auto it = partials_.find((static_cast<std::uint64_t>(n.var) << 6) | v);
+        result = it != partials_.end() ? it->second : zero_;
+      }
       break;
     case Kind::Add: {
       std::vector<std::pair<NodeId, Rational>> terms;
@@ -234,6 +239,15 @@ NodeId Dag::diff(NodeId f, std::uint32_t v) {
   }
   diff_memo_.emplace(key, result);
   return result;
+}
+
+void Dag::make_function_var(std::uint32_t index, std::uint64_t deps) {
+  const NodeId id = var(index);
+  nodes_[id].deps = deps | (std::uint64_t{1} << index);  // deps is not part of a node's identity
+}
+
+void Dag::set_partial(std::uint32_t index, std::uint32_t v, NodeId derivative) {
+  partials_[(static_cast<std::uint64_t>(index) << 6) | v] = derivative;
 }
 
 std::vector<NodeId> Dag::reachable(const std::vector<NodeId>& roots) const {

@@ -65,6 +65,13 @@ class Dag {
   // ∂f/∂(variable v), memoised.
   NodeId diff(NodeId f, std::uint32_t v);
 
+  // A variable that stands for a function of other variables (σ(‖θ̂‖) in
+  // the robust design): it depends on the variables in `deps` (a bit mask,
+  // its own bit included) and ∂var/∂v is `partials[v]` (zero if absent).
+  // Set before the variable is used in any expression.
+  void make_function_var(std::uint32_t index, std::uint64_t deps);
+  void set_partial(std::uint32_t index, std::uint32_t v, NodeId derivative);
+
   const Node& node(NodeId id) const { return nodes_[id]; }
   std::size_t size() const { return nodes_.size(); }
   NodeId zero() const { return zero_; }
@@ -91,6 +98,7 @@ class Dag {
   std::vector<Node> nodes_;
   std::unordered_set<NodeId, Hash, Equal> table_;
   std::unordered_map<std::uint64_t, NodeId> diff_memo_;
+  std::unordered_map<std::uint64_t, NodeId> partials_;  // (function var << 6 | v) → ∂
   NodeId zero_ = 0, one_ = 0;
 };
 

@@ -6,6 +6,7 @@
 #include "spec.hpp"
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace tfgen {
@@ -16,6 +17,7 @@ enum class Fault {
   None,
   FlipBetaFilterTerm,  // β_2: −k_2 v_{m,1} instead of +k_2 v_{m,1}
   DropTauTerm,         // τ_2 = τ_1 (the −(∂α_1/∂y) ω z_2 term left out)
+  DropUpsilonRho,      // robust: Υ_2 without its −(y_r^{(1)} + ∂α_1/∂ρ̂) γ σ_ρ ρ̂ term
 };
 
 using Vec = std::vector<Ex>;
@@ -37,6 +39,10 @@ struct Design {
   Ex u, rho_hat_dot;
   Vec theta_hat_dot;
   std::vector<int> unknown;     // θ index of θ̂ entry k (0-based)
+  // Robust design: the connecting function's smoothness r (C^r smoothstep
+  // of degree 2r+1) and the C++ that computes the function variables.
+  int sigma_smoothness = 0;
+  std::string aux_code;
 
   Ex var(std::uint32_t v) const { return {dag.get(), dag->var(v)}; }
 

@@ -9,7 +9,7 @@ for dir in "$@"; do
   for h in "$dir"/*.hpp; do
     [ -e "$h" ] || continue
     base=$(basename "$h" .hpp)
-    case "$base" in cases|compiled_case) continue;; esac
+    case "$base" in cases|compiled_case|robust_cases) continue;; esac
     printf '#include "%s"\nvoid use(const double* i, const double* p, double* o) { %s::eval(i, p, o); }\n' "$h" "$base" > "$tmp/$base.cpp"
     for cxx in g++ clang++; do
       if ! $cxx $flags -O0 "$tmp/$base.cpp" -o "$tmp/$base.o" 2>"$tmp/err"; then
