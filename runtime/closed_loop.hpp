@@ -101,7 +101,12 @@ class ClosedLoop {
   const Eigen::MatrixXd& A0() const { return A0_; }
   const Eigen::MatrixXd& P() const { return P_; }
   const Eigen::VectorXd& theta_unknown() const { return theta_u_; }
+  const std::vector<int>& unknown() const { return unknown_; }  // θ indices of θ̂
   std::size_t evaluations() const { return evals_; }
+  // The law's parameter vector (k, c, d, Γ, γ, sgn_b in the controller's slots).
+  const std::vector<double>& params() const { return par_; }
+  // The law's input vector at (t, s), unperturbed (N_IN entries, slot order).
+  void inputs(const double* s, double t, double* in) const { fill_inputs(s, t, in); }
 
  private:
   void fill_inputs(const double* s, double t, double* in) const;

@@ -36,6 +36,15 @@ std::string run_gnuplot(const std::string& script_path) {
   return {};
 }
 
+std::string gnuplot_linetypes() {
+  static const char* colours[] = {"#9400d3", "#009e73", "#56b4e9", "#e69f00", "#f0e442", "#0072b2",
+                                  "#e51e10", "#000000", "#8b4513", "#ff69b4", "#808080", "#00ced1"};
+  std::string s;
+  for (int i = 0; i < 12; ++i) s += fmt::format("set linetype {} lc rgb '{}' lw 1.5 dt {}\n", i + 1, colours[i], i < 8 ? 1 : 2);
+  s += "set linetype cycle 12\n";
+  return s;
+}
+
 PlotResult plot_run(const std::string& dir, int rho, const std::string& title) {
   PlotResult res;
   const fs::path gp = fs::path(dir) / "plots.gp";

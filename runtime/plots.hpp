@@ -17,6 +17,10 @@ struct PlotResult {
 // through DIR/plots.gp. `title` goes on every figure.
 PlotResult plot_run(const std::string& dir, int rho, const std::string& title);
 
+// gnuplot commands defining linetypes 1..12 with distinct colours (the
+// default cycles after 8; Figure 5.2 has 2n + q + 2 curves).
+std::string gnuplot_linetypes();
+
 // Runs gnuplot on a script; returns an empty string or the reason it failed.
 std::string run_gnuplot(const std::string& script_path);
 

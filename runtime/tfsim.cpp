@@ -8,6 +8,8 @@
 #include "plots.hpp"
 #include "poly.hpp"
 #include "record.hpp"
+#include "report.hpp"
+#include "report_run.hpp"
 #include "simulate.hpp"
 
 #include "generate.hpp"
@@ -20,10 +22,13 @@
 
 #include <cln/real.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -41,6 +46,9 @@ struct Args {
   double ref_xi = 0.7, ref_omega = 4.9;
   std::uint64_t seed = 1;
   std::string out, cache, cxx;
+  std::string report, sensitivity_input = "eta[1]";
+  double eps = 1e-7;
+  std::string command;  // the command line, for report.md
 };
 
 // The controller and what it says about θ.
@@ -50,6 +58,7 @@ struct Source {
   std::vector<int> unknown;     // θ indices of θ̂, in order
   int n = 0, m = 0;
   json manifest;
+  std::optional<tfgen::Spec> spec;  // when tfsim generated the controller
 };
 
 Source controller_source(const Args& a) {
@@ -72,6 +81,7 @@ Source controller_source(const Args& a) {
     } catch (const tfgen::SpecError& e) {
       throw BadInput(e.what());
     }
+    src.spec = spec;
     const tfgen::Generated g = tfgen::generate(spec);
     const std::string dir = (fs::path(a.out) / "controller").string();
     fs::create_directories(dir);
@@ -89,6 +99,22 @@ Source controller_source(const Args& a) {
       src.unknown.push_back(static_cast<int>(i));
   }
   return src;
+}
+
+// The spec of a report (the design DAG, the symbolic analysis): the one tfsim
+// generated from, or rebuilt from the manifest beside --header.
+tfgen::Spec spec_of(const Source& src) {
+  if (src.spec) return *src.spec;
+  if (src.manifest.value("design", std::string("ideal")) != "ideal")
+    throw BadInput("--report sensitivity needs a controller of the ideal design");
+  std::string known;
+  const auto names = theta_names(src.n, src.m);
+  for (const auto& [i, v] : src.known) known += fmt::format("{}{}={}", known.empty() ? "" : ",", names[i], v);
+  try {
+    return tfgen::make_spec(src.n, src.n - src.m, known, tfgen::DesignKind::Ideal, src.manifest.value("name", std::string()));
+  } catch (const tfgen::SpecError& e) {
+    throw BadInput(std::string("--header: ") + e.what());
+  }
 }
 
 json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
@@ -111,9 +137,11 @@ void write_json_atomically(const fs::path& path, const json& j) {
   fs::rename(tmp, path);
 }
 
-// One simulation into `dir`; returns the exit status.
+// One simulation into `dir`; returns the exit status. With `rep`, also the
+// sensitivity report's part of the run (report_run.hpp) into *rep_run.
 int run_case(const Args& a, const Source& src, const LoadResult& loaded, const Plant& plant, const Gains& gains,
-             std::optional<double> kappa, const fs::path& dir) {
+             std::optional<double> kappa, const fs::path& dir, const ReportSetup* rep = nullptr,
+             json* rep_run = nullptr) {
   fs::create_directories(dir);
   const int rho = src.n - src.m;
   Reference ref;
@@ -144,6 +172,8 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
   RunStats stats;
   stats.tail_from = a.tail_from >= 0 ? a.tail_from : 0.75 * a.t_end;
   TrajectoryWriter csv((dir / "trajectory.csv").string(), loop);
+  std::optional<SensitivityCase> sens;
+  if (rep) sens.emplace(loop, *rep, kappa);
   bool first = true;
   const SimResult res = simulate(loop, s, so, [&](const double* x, const Signals& g) {
     if (first) {
@@ -154,6 +184,7 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
     }
     stats.add(loop, x, g);
     csv.write(x, g);
+    if (sens) sens->observe(x, g.t);
   });
   csv.flush();
 
@@ -188,10 +219,16 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
   sum.update(stats.to_json(loop));
   write_json_atomically(dir / "summary.json", sum);
 
+  const std::string title = fmt::format("{}{}", loaded.controller.name, kappa ? fmt::format(", kappa = {}", *kappa) : "");
+  if (sens) {
+    json r = sens->finish(dir.string(), title, !a.no_plots);
+    r["status"] = res.finished ? "ok" : "diverged";
+    r["t_stop"] = res.t_stop;
+    *rep_run = std::move(r);
+  }
   std::vector<std::string> pngs;
   if (!a.no_plots) {
-    const PlotResult p = plot_run(dir.string(), rho,
-                                  fmt::format("{}{}", loaded.controller.name, kappa ? fmt::format(", kappa = {}", *kappa) : ""));
+    const PlotResult p = plot_run(dir.string(), rho, title);
     if (!p.ok) std::fprintf(stderr, "tfsim: warning: %s\n", p.message.c_str());
     pngs = p.files;
   }
@@ -207,6 +244,20 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
                 b["z_inf"]["simulated"].get<double>(), b["z_inf"]["value"].get<double>(),
                 b["z_inf_2126"]["value"].get<double>());
     std::printf("  files: %s/trajectory.csv, summary.json%s\n", dir.string().c_str(), pngs.empty() ? "" : ", y_yr.png, u.png, z.png, V.png");
+    if (sens) {
+      const json& r = *rep_run;
+      std::string top;
+      double best = -1;
+      for (const auto& [x, v] : r["max_D"].items())
+        if (v.get<double>() > best) best = v, top = x;
+      std::printf("  sensitivity: max D%s = %.4e (largest), max|u| = %.4g%s\n", top.c_str(), best,
+                  r["max_abs_u"].get<double>(),
+                  r["fp_error"].is_null() ? ""
+                                          : fmt::format("; rounding error measured {:.3e}, eps-model {:.3e}",
+                                                        r["fp_error"]["measured"].get<double>(),
+                                                        r["fp_error"]["predicted"].get<double>())
+                                                .c_str());
+    }
   }
   if (!res.finished) {
     std::fprintf(stderr, "tfsim: diverged: %s (output so far kept in %s)%s\n", res.failure.c_str(), dir.string().c_str(),
@@ -222,6 +273,12 @@ int run(const Args& a) {
     throw BadInput("--t-end, --dt, --sample must be > 0 and --sample >= --dt");
   if (!(a.rtol > 0) || !(a.atol > 0)) throw BadInput("--rtol and --atol must be > 0");
   if (a.integrator != "rk4" && a.integrator != "adaptive") throw BadInput("--integrator must be rk4 or adaptive");
+  const bool report = !a.report.empty();
+  if (report) {
+    if (a.report != "sensitivity") throw BadInput("--report: the only report is 'sensitivity'");
+    if (!(a.eps > 0) || !std::isfinite(a.eps)) throw BadInput("--eps must be a finite number > 0");
+    if (!a.perturb.empty()) throw BadInput("--report sensitivity analyses the unperturbed run; drop --perturb");
+  }
   const Source src = controller_source(a);
   const Plant plant = parse_plant(a.plant, src.n, src.m, src.known);
   Poly B(plant.b.data(), plant.b.data() + plant.b.size());
@@ -246,12 +303,80 @@ int run(const Args& a) {
   if (!a.quiet)
     std::printf("controller %s: %s (%s)\n", loaded.controller.name.c_str(), loaded.so_path.c_str(),
                 loaded.cache_hit ? "cached" : fmt::format("compiled in {:.2f} s", loaded.compile_seconds).c_str());
+  // The sensitivity report's shared part: the high-precision law and the
+  // symbolic analysis, once for every κ.
+  std::unique_ptr<HighPrecisionLaw> exact;
+  NuAnalysis nu;
+  ReportSetup setup;
+  const std::vector<std::string> slots = sensitivity_slots(loaded.controller);
+  if (report) {
+    if (std::find(slots.begin(), slots.end(), a.sensitivity_input) == slots.end())
+      throw BadInput("--sensitivity-input: '" + a.sensitivity_input + "' is not an input of the law (y, eta[i], lambda[i], theta_hat[i], rho_hat)");
+    const tfgen::Spec spec = spec_of(src);
+    exact = std::make_unique<HighPrecisionLaw>(spec, loaded.controller);
+    nu = analyze_nu(spec, a.sensitivity_input, k, plant.b[0] > 0 ? 1 : -1, (fs::path(a.out) / "controller").string(), co);
+    if (!nu.available) std::fprintf(stderr, "tfsim: warning: no symbolic sensitivity: %s\n", nu.reason.c_str());
+    else if (!nu.code_available) std::fprintf(stderr, "tfsim: warning: %s\n", nu.code_reason.c_str());
+    if (nu.available && !a.quiet)
+      std::printf("sensitivity of %s: I = %d, J = %d (%.2f s)%s\n", nu.input.c_str(), nu.I, nu.J, nu.seconds,
+                  nu.code_available ? ("; nu code " + nu.code.so_path).c_str() : "");
+    setup.eps = a.eps;
+    setup.nu = &nu;
+    setup.exact = exact.get();
+    // CLN at every sample up to ~1000 samples (t_end 10 s at 0.01 s), else subsampled.
+    const double n_samples = std::floor(a.t_end / a.sample + 0.5) + 1;
+    setup.fp_stride = static_cast<std::size_t>(std::max(1.0, std::ceil(n_samples / 1001.0)));
+  }
   int status = 0;
+  json runs = json::array();
   for (const auto& [kappa, g] : gains) {
-    const fs::path dir = gains.size() == 1 ? fs::path(a.out) : fs::path(a.out) / fmt::format("kappa_{}", *kappa);
-    status = std::max(status, run_case(a, src, loaded, plant, g, kappa, dir));
+    const std::string rel = gains.size() == 1 ? "." : fmt::format("kappa_{}", *kappa);
+    const fs::path dir = gains.size() == 1 ? fs::path(a.out) : fs::path(a.out) / rel;
+    json run = nullptr;
+    status = std::max(status, run_case(a, src, loaded, plant, g, kappa, dir, report ? &setup : nullptr, &run));
+    if (report) {
+      run["dir"] = rel;
+      runs.push_back(std::move(run));
+    }
+  }
+  if (report) {
+    json r;
+    r["tfsim"] = "tfsim " TFGEN_VERSION;
+    r["command"] = a.command;
+    r["controller"] = loaded.controller.name;
+    r["n"] = src.n, r["m"] = src.m, r["rho"] = src.n - src.m, r["q"] = static_cast<int>(src.unknown.size());
+    const auto names = theta_names(src.n, src.m);
+    const Eigen::VectorXd th = plant.theta();
+    json pl = json::object(), known = json::object();
+    for (int i : src.unknown) pl[names[i]] = th[i];
+    for (const auto& [i, v] : src.known) known[names[i]] = v;
+    r["plant"] = pl;
+    r["known"] = known;
+    r["k"] = vec_json(k);
+    r["eps"] = a.eps;
+    r["integrator"] = {{"method", a.integrator}, {"dt", a.dt}, {"rtol", a.rtol}, {"atol", a.atol}, {"t_end", a.t_end},
+                       {"sample", a.sample}};
+    r["inputs"] = slots;
+    r["criteria"] = {{"unsafe_D", setup.unsafe_D}, {"safe_error", setup.safe_error}, {"unit_roundoff", std::ldexp(1.0, -53)}};
+    r["fp_stride"] = setup.fp_stride;
+    r["fp_digits"] = exact->digits();
+    r["sensitivity"] = nu.to_json();
+    r["runs"] = std::move(runs);
+    write_report(a.out, std::move(r), !a.no_plots);
+    if (!a.quiet) std::printf("report: %s/report.md, report.json\n", a.out.c_str());
   }
   return status;
+}
+
+// The command line as one shell-quoted string, for report.md.
+std::string command_line(int argc, char** argv) {
+  std::string c = "tfsim";
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    const bool plain = !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./=,:+-") == std::string::npos;
+    c += " " + (plain ? s : "'" + s + "'");
+  }
+  return c;
 }
 
 }  // namespace
@@ -286,6 +411,9 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-nonminimum-phase", a.allow_nmp, "run even if B(s) is not Hurwitz (warns)");
   app.add_flag("--no-plots", a.no_plots, "skip the PNG figures");
   app.add_flag("--quiet", a.quiet, "print nothing on success");
+  app.add_option("--report", a.report, "sensitivity: also write the Chapter 5 sensitivity report (docs/sensitivity.md)");
+  app.add_option("--eps", a.eps, "report: the perturbation epsilon of Dx (default 1e-7)");
+  app.add_option("--sensitivity-input", a.sensitivity_input, "report: the input x of the symbolic analysis (default eta[1])");
   app.add_option("--out", a.out, "output directory")->required();
   app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR or ~/.cache/tfgen)");
   app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
@@ -299,6 +427,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tfsim: error: %s\n", msg.c_str());
     return 2;
   }
+  a.command = command_line(argc, argv);
   try {
     return run(a);
   } catch (const BadInput& e) {

@@ -191,6 +191,27 @@ for png in y_yr.png u.png z.png V.png; do
   check "$png is a non-empty PNG file" is_png "$plots/$png"
 done
 
+echo "== 5. sensitivity report"
+expect_error "unknown --report"        "only report"            --report foo
+expect_error "--eps 0"                 "--eps"                  --report sensitivity --eps 0
+expect_error "--report with --perturb" "drop --perturb"         --report sensitivity --perturb 'eta[1]=1e-7'
+expect_error "bad --sensitivity-input" "not an input"           --report sensitivity --sensitivity-input 'yr[1]'
+rep=$OUT/report
+run_tfsim '!--no-plots' --report sensitivity --gains kappa=0.5,1 --t-end 0.5 --out "$rep"
+check "report run exits 0 (got $RC)" [ "$RC" -eq 0 ]
+for f in report.json report.md kappa_0.5/sensitivity.csv kappa_1/fp_error.csv; do
+  check "$f exists" [ -s "$rep/$f" ]
+done
+check "sensitivity.csv header starts with t,u,D[y],D[eta[1]]" \
+  header_starts_with "$rep/kappa_0.5/sensitivity.csv" "t,u,D[y],D[eta[1]]"
+check "every sensitivity.csv row has as many fields as the header" csv_rectangular "$rep/kappa_1/sensitivity.csv"
+for png in kappa_0.5/sensitivity.png kappa_1/fp_error.png max_D_kappa.png fp_error_kappa.png; do
+  check "$png is a non-empty PNG file" is_png "$rep/$png"
+done
+check "kappa_1/nu.png is a non-empty PNG file" is_png "$rep/kappa_1/nu.png"
+check "sensitivity.csv has the column nu_1_J" header_contains "$rep/kappa_1/sensitivity.csv" nu_1_J
+check "report.md has the Table 5.1 comparison" grep -q 'thesis Table 5.1' "$rep/report.md"
+
 echo
 if [ $fails -eq 0 ]; then echo "all tfsim CLI checks pass"; else echo "$fails tfsim CLI check(s) failed"; fi
 exit $((fails > 0))
