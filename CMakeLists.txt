@@ -18,6 +18,12 @@ option(TFGEN_BUILD_TESTS "Build the tests" ON)
 option(TFGEN_BUILD_BENCH "Build the benchmarks" ON)
 
 add_subdirectory(codegen)
+# tfgen_add_controller() in the source tree: the tfgen target and the
+# templates it embeds (the installed package sets the same properties).
+get_property(tfgen_template_files GLOBAL PROPERTY TFGEN_TEMPLATE_FILES)
+set_property(GLOBAL PROPERTY TFGEN_COMMAND tfgen)
+set_property(GLOBAL PROPERTY TFGEN_DEPENDS tfgen ${tfgen_template_files})
+include(cmake/tfgenAddController.cmake)
 add_subdirectory(runtime)
 if(TFGEN_BUILD_TESTS)
   enable_testing()
@@ -27,3 +33,5 @@ add_subdirectory(examples)
 if(TFGEN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(cmake/install.cmake)

@@ -3,7 +3,13 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 set(TFGEN_TEMPLATES
   ${PROJECT_SOURCE_DIR}/templates/controller.hpp.in
   ${PROJECT_SOURCE_DIR}/templates/manifest.json.in
-  ${PROJECT_SOURCE_DIR}/templates/sensitivity.hpp.in)
+  ${PROJECT_SOURCE_DIR}/templates/sensitivity.hpp.in
+  ${PROJECT_SOURCE_DIR}/templates/controller.h.in
+  ${PROJECT_SOURCE_DIR}/templates/step.hpp.in
+  ${PROJECT_SOURCE_DIR}/templates/step.h.in)
+# tfgen_add_controller (cmake/tfgenAddController.cmake) and the install rules
+# (cmake/install.cmake) read the list from here.
+set_property(GLOBAL PROPERTY TFGEN_TEMPLATE_FILES ${TFGEN_TEMPLATES})
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/templates_embedded.cpp)
 string(REPLACE ";" "|" templates_arg "${TFGEN_TEMPLATES}")
 add_custom_command(

@@ -10,20 +10,41 @@
 
 namespace tfgen {
 
+// Output variants (docs/embedded.md). The default, C++ in double without a
+// step file, is the contract of spec section 7.
+enum class Lang { Cpp, C };
+enum class Scalar { Double, Float };
+enum class StepMethod { None, Euler, RK4 };
+
+struct OutputOptions {
+  Lang lang = Lang::Cpp;
+  Scalar scalar = Scalar::Double;
+  // Not None: also write NAME_step.hpp (C: NAME_step.h) with the State,
+  // init, step_euler, step_rk4 and step (= the method given).
+  StepMethod step = StepMethod::None;
+};
+
 struct Generated {
   std::string header_file, manifest_file;  // file names
   std::string header, manifest;            // contents
+  std::string step_file, step;             // empty unless OutputOptions::step
   std::size_t dag_nodes = 0;               // nodes in the whole DAG
   std::size_t reachable_nodes = 0;         // nodes the outputs use
   std::size_t temps = 0;
   OpCount ops;
 };
 
-// The canonical command line that regenerates these files.
+// The canonical command line that regenerates these files. The output
+// options appear only when they differ from the default; --step only with
+// `with_step` (the controller header does not depend on it).
 std::string canonical_command(const Spec& spec);
+std::string canonical_command(const Spec& spec, const OutputOptions& opt, bool with_step);
 
-Generated generate(const Spec& spec);
-Generated generate(const Design& design);
+Generated generate(const Spec& spec, const OutputOptions& opt = {});
+Generated generate(const Design& design, const OutputOptions& opt = {});
+
+// The scalar type, literal suffix and power function of a variant.
+ScalarStyle scalar_style(const OutputOptions& opt);
 
 // Operations emitted for u, θ̂̇ and ρ̂̇ alone (no filters, no z), for the
 // benchmark: derives and lowers again with only those outputs.

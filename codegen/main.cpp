@@ -17,10 +17,12 @@ namespace {
 constexpr const char* kDescription =
     "tfgen: generates adaptive tuning-functions backstepping controllers\n"
     "(Krstic-Kanellakopoulos-Kokotovic 1995) for a linear plant y = B(s)/A(s) u\n"
-    "of order n and relative degree rho, as flat, self-contained C++.\n\n"
+    "of order n and relative degree rho, as flat, self-contained C++ (or C99).\n\n"
     "Example:\n"
     "  tfgen --n 3 --rho 3 --known a0=0 --out build/ctl\n"
-    "  # writes build/ctl/tf_n3_m0.hpp and build/ctl/tf_n3_m0.json\n";
+    "  # writes build/ctl/tf_n3_m0.hpp and build/ctl/tf_n3_m0.json\n"
+    "  tfgen --n 3 --rho 3 --known a0=0 --name plant_ctl --lang c --scalar float --step rk4\n"
+    "  # writes plant_ctl.h, plant_ctl_step.h (one call per control period) and plant_ctl.json\n";
 
 int fail(const std::string& message) {
   std::fprintf(stderr, "tfgen: error: %s\n", message.c_str());
@@ -98,6 +100,7 @@ int main(int argc, char** argv) {
   bool stats = false, version = false;
   std::string sensitivity, k_text, format = "text";
   bool degrees_only = false;
+  std::string lang = "cpp", scalar = "double", step;
   app.add_option("--n", n, "plant order n >= 1 (e.g. --n 3)");
   app.add_option("--rho", rho, "relative degree 1 <= rho <= n (e.g. --rho 3); or give --m");
   app.add_option("--m", m, "degree of B(s), 0 <= m < n; rho = n - m (e.g. --n 4 --m 2)");
@@ -106,7 +109,14 @@ int main(int argc, char** argv) {
                  "theta = [b_m..b_0, a_{n-1}..a_0] but b_m (e.g. --known a0=0,b1=2.5)");
   app.add_option("--out", out, "output directory, created if missing (default: .; e.g. --out build/ctl)");
   app.add_option("--name", name, "controller name, a C identifier (default: tf_n<n>_m<m>; e.g. --name plant_ctl)");
-  app.add_option("--design", design, "ideal (spec section 3, default) or robust (spec section 4; not yet available)");
+  app.add_option("--design", design, "ideal (spec section 3, default) or robust (spec section 4: sigma-modification, g0)");
+  app.add_option("--lang", lang, "cpp (default: NAME.hpp, namespace NAME) or c (NAME.h, C99, static inline\nfunctions prefixed NAME_) (e.g. --lang c)");
+  app.add_option("--scalar", scalar, "double (default) or float: the type of every slot, float literals and\nfloat math functions throughout (e.g. --scalar float)");
+  app.add_option("--step", step,
+                 "also write NAME_step.hpp (C: NAME_step.h): a caller-owned State and\n"
+                 "step(state, y, yr, par, dt), one control period by forward Euler or RK4\n"
+                 "with y, yr and u held; euler or rk4 is what step() uses, both are\n"
+                 "always there as step_euler and step_rk4 (e.g. --step rk4)");
   app.add_flag("--stats", stats, "print generation statistics as one JSON line on stdout, including the\noperation count of u and the update laws alone (e.g. --stats)");
   app.add_option("--sensitivity", sensitivity,
                  "analyse the control law's sensitivity to one input (spec section 6): eta1 or\n"
@@ -142,8 +152,17 @@ int main(int argc, char** argv) {
   if (design == "ideal") kind = tfgen::DesignKind::Ideal;
   else if (design == "robust") kind = tfgen::DesignKind::Robust;
   else return fail("--design '" + design + "' is not 'ideal' or 'robust'");
-  if (kind == tfgen::DesignKind::Robust) return fail("--design robust is not implemented yet (issue 5)");
   if (format != "text" && format != "json") return fail("--format '" + format + "' is not 'text' or 'json'");
+  tfgen::OutputOptions output;
+  if (lang == "c") output.lang = tfgen::Lang::C;
+  else if (lang != "cpp") return fail("--lang '" + lang + "' is not 'cpp' or 'c'");
+  if (scalar == "float") output.scalar = tfgen::Scalar::Float;
+  else if (scalar != "double") return fail("--scalar '" + scalar + "' is not 'double' or 'float'");
+  if (step == "euler") output.step = tfgen::StepMethod::Euler;
+  else if (step == "rk4") output.step = tfgen::StepMethod::RK4;
+  else if (app.count("--step")) return fail("--step '" + step + "' is not 'euler' or 'rk4'");
+  if (!sensitivity.empty() && (app.count("--lang") || app.count("--scalar") || app.count("--step")))
+    return fail("--lang, --scalar and --step apply to the controller, not to --sensitivity");
   if (!sensitivity.empty()) {
     try {
       return run_sensitivity(tfgen::make_spec(n, rho, known, kind, name), sensitivity, k_text, format, out,
@@ -155,7 +174,7 @@ int main(int argc, char** argv) {
   try {
     const auto t0 = std::chrono::steady_clock::now();
     const tfgen::Spec spec = tfgen::make_spec(n, rho, known, kind, name);
-    const tfgen::Generated g = tfgen::generate(spec);
+    const tfgen::Generated g = tfgen::generate(spec, output);
     tfgen::write_atomically(out, g);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (stats) {

@@ -134,6 +134,7 @@ PrintedBody print_body(const Program& program, const Layout& layout, const Scala
   PrintedBody b;
   Printer pr(program, layout, style);
   for (std::uint32_t v : program.used_vars) {
+    if (layout.is_aux(v)) continue;  // defined by the design's aux_code
     const bool input = layout.is_input(v);
     b.reads += fmt::format("{}const {} {} = {}[{}];  // {}\n", indent, style.type,
                            local_name(layout.name(v)), input ? "in" : "par", layout.slot(v),

@@ -13,6 +13,9 @@ struct ScalarStyle {
   std::string literal_suffix;       // "f" for float
   std::string pow = "std::pow";     // "pow", "powf", "std::pow"
   static ScalarStyle cpp_double() { return {}; }
+  static ScalarStyle cpp_float() { return {"float", "f", "std::pow"}; }
+  static ScalarStyle c_double() { return {"double", "", "pow"}; }
+  static ScalarStyle c_float() { return {"float", "f", "powf"}; }
 };
 
 struct OpCount {

@@ -3,6 +3,7 @@
 // trajectory.csv, summary.json and PNG plots. docs/runtime.md has every
 // option and column. Exit status: 0 ok, 1 the run diverged or a tool failed,
 // 2 bad input.
+#include "building_cli.hpp"
 #include "compile.hpp"
 #include "options.hpp"
 #include "plots.hpp"
@@ -382,6 +383,8 @@ std::string command_line(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // `tfsim building ...`: the base-isolated building of Chapter 4 (docs/building.md).
+  if (argc > 1 && std::string(argv[1]) == "building") return tfgen::rt::building_main(argc - 1, argv + 1);
   CLI::App app{"tfsim: simulate a tuning-functions adaptive controller in closed loop (docs/runtime.md)", "tfsim"};
   Args a;
   app.add_option("--n", a.n, "plant order n (generates the controller)");

@@ -38,6 +38,10 @@ expect_error "not an input of the control law" --n 3 --rho 3 --sensitivity zeta1
 expect_error "expected 3" --n 3 --rho 3 --sensitivity eta1 --k 1,2
 expect_error "malformed number" --n 3 --rho 3 --sensitivity eta1 --k 1,x,2
 expect_error "not 'text' or 'json'" --n 3 --rho 3 --sensitivity eta1 --format xml
+expect_error "not 'cpp' or 'c'" --n 3 --rho 3 --lang fortran
+expect_error "not 'double' or 'float'" --n 3 --rho 3 --scalar half
+expect_error "not 'euler' or 'rk4'" --n 3 --rho 3 --step midpoint
+expect_error "not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --lang c
 # An output path that cannot be written: a regular file in the way.
 touch "$tmp/file"
 "$tfgen" --n 2 --rho 2 --out "$tmp/file/sub" 2>"$tmp/stderr"; rc=$?

@@ -1,0 +1,66 @@
+# Install rules and the exported package (find_package(tfgen)), issue 6:
+#   bin/tfgen
+#   lib/cmake/tfgen/       tfgenConfig.cmake, version, targets, tfgenAddController.cmake
+#   share/tfgen/templates/ the templates compiled into tfgen (dependencies of the generation)
+#   include/tfgen/runtime/ and lib/libtfgen_runtime.a: component `runtime`
+# Included from the top-level CMakeLists.txt after the subdirectories.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(TFGEN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/tfgen)
+set(TFGEN_INSTALL_TEMPLATEDIR ${CMAKE_INSTALL_DATADIR}/tfgen/templates)
+
+install(TARGETS tfgen EXPORT tfgenTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT tfgenTargets NAMESPACE tfgen:: DESTINATION ${TFGEN_INSTALL_CMAKEDIR})
+
+get_property(tfgen_template_files GLOBAL PROPERTY TFGEN_TEMPLATE_FILES)
+install(FILES ${tfgen_template_files} DESTINATION ${TFGEN_INSTALL_TEMPLATEDIR})
+set(TFGEN_TEMPLATE_NAMES "")
+foreach(f IN LISTS tfgen_template_files)
+  get_filename_component(base "${f}" NAME)
+  string(APPEND TFGEN_TEMPLATE_NAMES " ${base}")
+endforeach()
+string(STRIP "${TFGEN_TEMPLATE_NAMES}" TFGEN_TEMPLATE_NAMES)
+
+# The runtime library and its headers (component `runtime`): installed only
+# while everything it links is an imported target its config can find.
+set(tfgen_runtime_installable TRUE)
+get_target_property(runtime_links tfgen_runtime LINK_LIBRARIES)
+foreach(lib IN LISTS runtime_links)
+  if(TARGET ${lib})
+    get_target_property(imported ${lib} IMPORTED)
+    if(NOT imported)
+      set(tfgen_runtime_installable FALSE)
+      message(STATUS "tfgen: not installing the runtime component (it links the non-exported target ${lib})")
+    endif()
+  endif()
+endforeach()
+if(tfgen_runtime_installable)
+  set(runtime_dir ${PROJECT_SOURCE_DIR}/runtime)
+  get_target_property(runtime_sources tfgen_runtime SOURCES)
+  set(runtime_headers "")
+  foreach(src IN LISTS runtime_sources)
+    get_filename_component(base "${src}" NAME_WE)
+    if(EXISTS ${runtime_dir}/${base}.hpp)
+      list(APPEND runtime_headers ${runtime_dir}/${base}.hpp)
+    endif()
+  endforeach()
+  install(FILES ${runtime_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tfgen/runtime)
+  target_include_directories(tfgen_runtime PUBLIC
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tfgen/runtime>)
+  install(TARGETS tfgen_runtime EXPORT tfgenRuntimeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT tfgenRuntimeTargets NAMESPACE tfgen:: DESTINATION ${TFGEN_INSTALL_CMAKEDIR})
+  set_target_properties(tfgen_runtime PROPERTIES EXPORT_NAME runtime)
+endif()
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/tfgenConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/tfgenConfig.cmake
+  INSTALL_DESTINATION ${TFGEN_INSTALL_CMAKEDIR}
+  PATH_VARS TFGEN_INSTALL_TEMPLATEDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tfgenConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/tfgenConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/tfgenConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/tfgenAddController.cmake
+  DESTINATION ${TFGEN_INSTALL_CMAKEDIR})

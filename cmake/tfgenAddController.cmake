@@ -1,0 +1,112 @@
+# tfgen_add_controller(NAME N <n> (RHO <rho> | M <m>) [KNOWN a0=0 ...]
+#                      [LANG cpp|c] [SCALAR double|float] [STEP rk4|euler]
+#                      [OUTPUT_DIR <dir>])
+#
+# Runs tfgen at build time and gives an INTERFACE target NAME whose include
+# directory holds the generated files:
+#   LANG cpp (default): NAME.hpp, NAME_step.hpp;  LANG c: NAME.h, NAME_step.h
+#   and NAME.json (the manifest).
+# NAME is also the namespace (C++) or the prefix (C). KNOWN takes one or more
+# entries (a0=0 b1=5/2, or a0=0,b1=5/2). STEP is what step() calls; both
+# step_euler and step_rk4 are always generated. OUTPUT_DIR defaults to
+# ${CMAKE_CURRENT_BINARY_DIR}/tfgen/NAME.
+#
+# The generation depends on the tfgen executable and its templates, so a new
+# tfgen (or a changed template) regenerates and nothing else does. For C,
+# the target links libm when the platform has one.
+#
+# Where tfgen comes from is set by whoever includes this file, as global
+# properties: TFGEN_COMMAND (what COMMAND runs: an executable target) and
+# TFGEN_DEPENDS (the files and targets the generation depends on):
+#   - the installed package (tfgenConfig.cmake): tfgen::tfgen, its file and
+#     the installed templates;
+#   - the source tree (CMakeLists.txt): the tfgen target and templates/*.in.
+include_guard(GLOBAL)
+
+function(tfgen_add_controller name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "N;RHO;M;LANG;SCALAR;STEP;OUTPUT_DIR" "KNOWN")
+  if(arg_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "tfgen_add_controller(${name}): unknown arguments: ${arg_UNPARSED_ARGUMENTS}")
+  endif()
+  if(NOT name MATCHES "^[A-Za-z_][A-Za-z0-9_]*$")
+    message(FATAL_ERROR "tfgen_add_controller(${name}): the name must be a C identifier")
+  endif()
+  if(NOT DEFINED arg_N)
+    message(FATAL_ERROR "tfgen_add_controller(${name}): N <plant order> is required")
+  endif()
+  if(NOT DEFINED arg_RHO AND NOT DEFINED arg_M)
+    message(FATAL_ERROR "tfgen_add_controller(${name}): give RHO <relative degree> or M <deg B>")
+  endif()
+  if(NOT DEFINED arg_LANG)
+    set(arg_LANG cpp)
+  endif()
+  if(NOT DEFINED arg_SCALAR)
+    set(arg_SCALAR double)
+  endif()
+  if(NOT DEFINED arg_STEP)
+    set(arg_STEP rk4)
+  endif()
+  if(NOT arg_LANG MATCHES "^(cpp|c)$")
+    message(FATAL_ERROR "tfgen_add_controller(${name}): LANG '${arg_LANG}' is not cpp or c")
+  endif()
+  if(NOT arg_SCALAR MATCHES "^(double|float)$")
+    message(FATAL_ERROR "tfgen_add_controller(${name}): SCALAR '${arg_SCALAR}' is not double or float")
+  endif()
+  if(NOT arg_STEP MATCHES "^(rk4|euler)$")
+    message(FATAL_ERROR "tfgen_add_controller(${name}): STEP '${arg_STEP}' is not rk4 or euler")
+  endif()
+  if(NOT DEFINED arg_OUTPUT_DIR)
+    set(arg_OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/tfgen/${name})
+  endif()
+  get_filename_component(dir "${arg_OUTPUT_DIR}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_BINARY_DIR}")
+
+  get_property(command GLOBAL PROPERTY TFGEN_COMMAND)
+  get_property(depends GLOBAL PROPERTY TFGEN_DEPENDS)
+  if(NOT command)
+    message(FATAL_ERROR "tfgen_add_controller: no tfgen (use find_package(tfgen))")
+  endif()
+
+  set(args --n ${arg_N})
+  if(DEFINED arg_RHO)
+    list(APPEND args --rho ${arg_RHO})
+  endif()
+  if(DEFINED arg_M)
+    list(APPEND args --m ${arg_M})
+  endif()
+  if(arg_KNOWN)
+    list(JOIN arg_KNOWN "," known)
+    list(APPEND args --known ${known})
+  endif()
+  list(APPEND args --name ${name} --lang ${arg_LANG} --scalar ${arg_SCALAR} --step ${arg_STEP} --out ${dir})
+
+  if(arg_LANG STREQUAL "c")
+    set(ext h)
+  else()
+    set(ext hpp)
+  endif()
+  set(outputs ${dir}/${name}.${ext} ${dir}/${name}_step.${ext} ${dir}/${name}.json)
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND ${command} ${args}
+    DEPENDS ${depends}
+    COMMENT "tfgen: generating ${name} (${arg_LANG}, ${arg_SCALAR}, step ${arg_STEP})"
+    VERBATIM)
+  add_custom_target(${name}_tfgen DEPENDS ${outputs})
+  add_library(${name} INTERFACE)
+  target_include_directories(${name} INTERFACE ${dir})
+  # Dependencies of an interface library are followed by whatever links it.
+  add_dependencies(${name} ${name}_tfgen)
+  if(arg_LANG STREQUAL "c")
+    find_library(TFGEN_LIBM m)
+    mark_as_advanced(TFGEN_LIBM)
+    if(TFGEN_LIBM)
+      target_link_libraries(${name} INTERFACE ${TFGEN_LIBM})
+    endif()
+  endif()
+  # Where the files are (INTERFACE_ names: allowed on interface libraries by
+  # every CMake version).
+  set_target_properties(${name} PROPERTIES
+    INTERFACE_TFGEN_HEADER ${dir}/${name}.${ext}
+    INTERFACE_TFGEN_STEP_HEADER ${dir}/${name}_step.${ext}
+    INTERFACE_TFGEN_MANIFEST ${dir}/${name}.json)
+endfunction()
