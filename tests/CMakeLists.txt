@@ -122,6 +122,13 @@ foreach(a1 5 -1)
     PASS_REGULAR_EXPRESSION "V ever increased: no")
 endforeach()
 
+# The PEER records are read from the shared data directory beside the
+# repository (never copied into it); -DTFGEN_GROUND_MOTIONS=DIR overrides.
+set(TFGEN_GROUND_MOTIONS "${PROJECT_SOURCE_DIR}/../shared/data/ground-motions" CACHE PATH
+    "directory with the PEER .AT2 records the building tests read")
+if(NOT EXISTS "${TFGEN_GROUND_MOTIONS}/RSN15_KERN_TAF021.AT2")
+  message(WARNING "TFGEN_GROUND_MOTIONS=${TFGEN_GROUND_MOTIONS} has no PEER records: the building tests will fail")
+endif()
 add_executable(tfgen_runtime_tests main_test.cpp runtime_compile_test.cpp runtime_loop_test.cpp
   runtime_sensitivity_test.cpp ground_motion_test.cpp building_test.cpp building_loop_test.cpp)
 # runtime_sensitivity_test runs the tfsim binary (--report sensitivity).
@@ -130,6 +137,7 @@ target_include_directories(tfgen_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/gen
 target_link_libraries(tfgen_runtime_tests PRIVATE tfgen_runtime Catch2::Catch2)
 target_compile_definitions(tfgen_runtime_tests PRIVATE
   TFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TFGEN_GROUND_MOTIONS="${TFGEN_GROUND_MOTIONS}"
   TFGEN_TEST_CXX_WRAPPER="${CMAKE_CURRENT_SOURCE_DIR}/fake_cxx.sh"
   TFGEN_TFSIM="$<TARGET_FILE:tfsim>"
   TFGEN_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/tfsim_cache")

@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kTaft = TFGEN_SOURCE_DIR "/../shared/data/ground-motions/RSN15_KERN_TAF021.AT2";
+const std::string kTaft = TFGEN_GROUND_MOTIONS "/RSN15_KERN_TAF021.AT2";
 
 const BuildingController& controller() {
   static const BuildingController c(building_linked_controller());

@@ -15,7 +15,7 @@ using namespace tfgen::rt;
 
 namespace {
 
-const std::string kRecords = TFGEN_SOURCE_DIR "/../shared/data/ground-motions/";
+const std::string kRecords = TFGEN_GROUND_MOTIONS "/";
 constexpr double kPi = 3.14159265358979323846;
 
 // x(t) = X sin(ωt) into (4.6) by RK4; z and Φ at the steps of each period.

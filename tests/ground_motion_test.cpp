@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kRecords = TFGEN_SOURCE_DIR "/../shared/data/ground-motions/";
+const std::string kRecords = TFGEN_GROUND_MOTIONS "/";
 
 double peak(const std::vector<double>& x) {
   double p = 0;
