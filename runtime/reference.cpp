@@ -1,5 +1,7 @@
 #include "reference.hpp"
 
+#include "options.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -30,18 +32,7 @@ Poly thesis_reference_filter(int rho, double xi, double omega) {
 
 namespace {
 
-double number(const std::string& s, const std::string& what) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size() || !std::isfinite(v))
-    throw std::runtime_error("invalid number '" + s + "' in " + what);
-  return v;
-}
+double number(const std::string& s, const std::string& what) { return parse_number(s, what); }
 
 std::function<double(double)> table_signal(const std::string& path) {
   std::ifstream in(path);
