@@ -4,9 +4,10 @@
 // form,
 //   V̇ = [ideal right-hand side] − g_0 sgn(b_m) b̂_m (ẏ_r + ᾱ_1)² z_1²
 //        (b_m when ρ = 1) + σ_θ θ̃ᵀθ̂ + |b_m| σ_ρ ρ̃ ρ̂,
-// along the true closed loop, in 120-digit arithmetic (σ involves ‖θ̂‖);
-// the terms reach 1e84 for n = ρ = 4, so the residual is judged relative to
-// their size: the design gives below 1e-100, one missing term 1e-83 or more.
+// along the true closed loop, in exact rational arithmetic with the real
+// switching σ (not a stand-in): θ̂ is drawn on a sphere of rational radius
+// (inverse stereographic projection of a rational point), so ‖θ̂‖, 1/‖θ̂‖ and
+// σ^{(k)}(‖θ̂‖) are all rational and the residual must be exactly zero.
 // σ and its derivatives are computed here from their own definition,
 // S_r' = (2r+1)!/(r!)² t^r (1 − t)^r, not from the generator's code.
 #include "robust_cases.hpp"
@@ -30,6 +31,11 @@ const cln::float_format_t kPrec = cln::float_format(120);
 F fl(double x) { return cln::cl_float(cln::cl_DF(x), kPrec); }
 F fl(const Rational& r) { return cln::cl_float(r, kPrec); }
 
+// A rational in the number type of a test: a 120-digit float or exact.
+template <class T> T num(const Rational& r);
+template <> F num<F>(const Rational& r) { return fl(r); }
+template <> Rational num<Rational>(const Rational& r) { return r; }
+
 // Coefficients (t^0..t^{2r+1}) of S_r from S_r' = (2r+1)!/(r!)² t^r (1−t)^r, S_r(0) = 0.
 std::vector<Rational> smoothstep_from_integral(int r) {
   std::vector<Rational> dpoly(2 * r + 1, 0);  // t^r (1 − t)^r
@@ -49,36 +55,39 @@ std::vector<Rational> smoothstep_from_integral(int r) {
 }
 
 // σ^{(k)}(s) for the switching function with M, σ_s and smoothness r.
-F sigma_k(const F& s, const F& M, const F& ss, int r, int k) {
-  if (s <= M) return fl(0.0);
-  if (s >= 2 * M) return k == 0 ? ss : fl(0.0);
+template <class T>
+T sigma_k(const T& s, const T& M, const T& ss, int r, int k) {
+  if (s <= M) return num<T>(0);
+  if (s >= 2 * M) return k == 0 ? ss : num<T>(0);
   std::vector<Rational> c = smoothstep_from_integral(r);
   for (int step = 0; step < k; ++step) {
     std::vector<Rational> d(c.size() - 1, 0);
     for (std::size_t i = 1; i < c.size(); ++i) d[i - 1] = c[i] * static_cast<int>(i);
     c = d;
   }
-  const F t = s / M - 1;
-  F acc = fl(0.0), tp = fl(1.0);
-  for (const auto& ci : c) acc = acc + fl(ci) * tp, tp = tp * t;
-  F scale = ss;
+  const T t = s / M - 1;
+  T acc = num<T>(0), tp = num<T>(1);
+  for (const auto& ci : c) acc = acc + num<T>(ci) * tp, tp = tp * t;
+  T scale = ss;
   for (int i = 0; i < k; ++i) scale = scale / M;
   return scale * acc;
 }
 
-// Values of the function variables (Layout::aux) at a point.
-std::vector<F> aux_values(const Layout& L, const std::vector<F>& in, const std::vector<F>& par, int r) {
-  F s2 = fl(0.0);
-  for (int j = 1; j <= L.q; ++j) s2 = s2 + in[L.theta_hat(j)] * in[L.theta_hat(j)];
-  const F s = cln::sqrt(s2), sr = cln::abs(in[L.rho_hat()]);
+// Values of the function variables (Layout::aux) at a point with s = ‖θ̂‖.
+template <class T>
+std::vector<T> aux_values(const Layout& L, const std::vector<T>& in, const std::vector<T>& par, int r, const T& s) {
+  const T sr = cln::abs(in[L.rho_hat()]);
   const auto P = [&](std::uint32_t v) { return par[v - Layout::kParamBase]; };
-  std::vector<F> a;
+  std::vector<T> a;
   for (int k = 0; k <= L.rho; ++k) a.push_back(sigma_k(s, P(L.M_theta()), P(L.sigma_s_theta()), r, k));
-  a.push_back(cln::zerop(s) ? fl(0.0) : fl(1.0) / s);
+  a.push_back(cln::zerop(s) ? num<T>(0) : num<T>(1) / s);
   for (int k = 0; k <= L.rho; ++k) a.push_back(sigma_k(sr, P(L.M_rho()), P(L.sigma_s_rho()), r, k));
-  a.push_back(cln::minusp(in[L.rho_hat()]) ? fl(-1.0) : fl(1.0));
+  a.push_back(cln::minusp(in[L.rho_hat()]) ? num<T>(-1) : num<T>(1));
   return a;
 }
+
+// Which σ region s lies in: 0 for s ≤ M, 1 between, 2 for s ≥ 2M.
+int region(double s, double M) { return s <= M ? 0 : s >= 2 * M ? 2 : 1; }
 
 }  // namespace
 
@@ -109,13 +118,16 @@ TEST_CASE("robust design: compiled eval matches CLN-50 in all three sigma region
       const double ft[3] = {1.3, 0.7, 0.4}, fr[3] = {1.3, 0.7, 0.4};
       par[L.slot(L.M_theta())] = s * ft[rt];
       par[L.slot(L.M_rho())] = sr * fr[rr];
-      ++regions[rt][rr];
+      // Count the regions actually reached, as the generated code sees them.
+      ++regions[region(s, par[L.slot(L.M_theta())])][region(sr, par[L.slot(L.M_rho())])];
       std::vector<double> out(L.out.size());
       rc.eval(in.data(), par.data(), out.data());
       std::vector<F> inF, parF;
       for (double x : in) inF.push_back(fl(x));
       for (double x : par) parF.push_back(fl(x));
-      const std::vector<F> aux = aux_values(L, inF, parF, D->sigma_smoothness);
+      F s2F = fl(0.0);
+      for (int j = 1; j <= L.q; ++j) s2F = s2F + inF[L.theta_hat(j)] * inF[L.theta_hat(j)];
+      const std::vector<F> aux = aux_values(L, inF, parF, D->sigma_smoothness, F(cln::sqrt(s2F)));
       const auto ref = evaluate<F>(
           *D->dag, D->out,
           [&](std::uint32_t v) {
@@ -139,78 +151,91 @@ TEST_CASE("robust design: compiled eval matches CLN-50 in all three sigma region
   }
 }
 
-// V̇ − right-hand side at one random state of the true closed loop, 60 digits.
-double robust_residual(const Spec& spec, std::uint64_t seed, double* scale_out, Fault fault = Fault::None) {
+// V̇ − right-hand side at one random state of the true closed loop, exact;
+// *scale_out gets the size of the terms (to show how large a miss is).
+// M_θ = f_θ ‖θ̂‖ and M_ρ = f_ρ |ρ̂| place the state in a σ region of each law:
+// f > 1: σ = 0; 1/2 < f < 1: the connecting polynomial; f < 1/2: σ = σ_s.
+Rational robust_residual(const Spec& spec, std::uint64_t seed, double* scale_out, Fault fault = Fault::None,
+                         const Rational& f_theta = Rational(7) / 10, const Rational& f_rho = Rational(7) / 10) {
+  using Q = Rational;
   const auto D = derive(spec, fault);
   const Layout& L = D->layout;
   const int n = L.n, m = L.m, rho = L.rho, q = L.q, r = D->sigma_smoothness;
   std::mt19937_64 rng(seed);
-  const auto R = [&](int lo8, int hi8) { return fl(rand_rational(rng, lo8, hi8)); };
-  std::vector<F> theta(spec.theta_size());
+  const auto R = [&](int lo8, int hi8) { return rand_rational(rng, lo8, hi8); };
+  std::vector<Q> theta(spec.theta_size());
   for (int i = 0; i < spec.theta_size(); ++i) {
-    if (auto it = spec.known.find(i); it != spec.known.end()) theta[i] = fl(it->second);
+    if (auto it = spec.known.find(i); it != spec.known.end()) theta[i] = it->second;
     else do theta[i] = R(-16, 16); while (i == 0 && cln::zerop(theta[i]));
   }
   const auto a = [&](int i) { return theta[m + 1 + (n - 1 - i)]; };
   const auto b = [&](int j) { return theta[m - j]; };
-  const F b_m = theta[0];
-  std::vector<F> in(L.in.size()), par(L.par.size(), fl(0.0)), x(n), k(n), eta(n), lambda(n);
+  const Q b_m = theta[0];
+  std::vector<Q> in(L.in.size()), par(L.par.size(), Q(0)), x(n), k(n), eta(n), lambda(n);
   for (auto& v : x) v = R(-16, 16);
   in[L.y()] = x[0];
   for (int j = 0; j <= rho; ++j) in[L.yr(j)] = R(-16, 16);
-  const F yr_next = R(-16, 16);
+  const Q yr_next = R(-16, 16);
   for (int i = 0; i < n; ++i) {
     in[L.eta(i + 1)] = eta[i] = R(-16, 16);
     in[L.lambda(i + 1)] = lambda[i] = R(-16, 16);
     par[L.slot(L.k(i + 1))] = k[i] = R(4, 24);
   }
-  for (int i = 0; i < q; ++i) in[L.theta_hat(i + 1)] = R(-16, 16);
+  // θ̂ = radius · (2t, |t|² − 1)/(|t|² + 1): a rational point of rational norm.
+  const Q radius = R(8, 64);
+  {
+    std::vector<Q> t(q - 1);
+    Q t2 = 0;
+    for (auto& ti : t) ti = R(-16, 16), t2 = t2 + ti * ti;
+    for (int i = 0; i + 1 < q; ++i) in[L.theta_hat(i + 1)] = radius * 2 * t[i] / (t2 + 1);
+    in[L.theta_hat(q)] = radius * (t2 - 1) / (t2 + 1);
+  }
   in[L.rho_hat()] = R(2, 16);
-  std::vector<F> c(rho + 1), d(rho + 1);
+  std::vector<Q> c(rho + 1), d(rho + 1);
   for (int i = 1; i <= rho; ++i) {
     par[L.slot(L.c(i))] = c[i] = R(2, 16);
     par[L.slot(L.d(i))] = d[i] = R(2, 16);
   }
-  std::vector<F> Gdiag(q);
+  std::vector<Q> Gdiag(q);
   for (int i = 0; i < q; ++i) par[L.slot(L.Gamma(i + 1, i + 1))] = Gdiag[i] = R(2, 16);
-  const F gamma = par[L.slot(L.gamma())] = R(2, 16);
-  const F sgn_b = par[L.slot(L.sgn_b())] = cln::minusp(b_m) ? fl(-1.0) : fl(1.0);
-  const F g0 = par[L.slot(L.g0())] = R(2, 16);
+  const Q gamma = par[L.slot(L.gamma())] = R(2, 16);
+  const Q sgn_b = par[L.slot(L.sgn_b())] = cln::minusp(b_m) ? Q(-1) : Q(1);
+  const Q g0 = par[L.slot(L.g0())] = R(2, 16);
   par[L.slot(L.sigma_s_theta())] = R(2, 16);
   par[L.slot(L.sigma_s_rho())] = R(2, 16);
-  // Middle regions, where σ and its derivatives are all at work.
-  F s2 = fl(0.0);
+  Q s2 = Q(0);
   for (int j = 1; j <= q; ++j) s2 = s2 + in[L.theta_hat(j)] * in[L.theta_hat(j)];
-  const F s = cln::sqrt(s2);
-  par[L.slot(L.M_theta())] = s * fl(0.7);
-  par[L.slot(L.M_rho())] = cln::abs(in[L.rho_hat()]) * fl(0.7);
-  const std::vector<F> aux = aux_values(L, in, par, r);
+  const Q s = radius;
+  REQUIRE(s2 == s * s);
+  par[L.slot(L.M_theta())] = s * f_theta;
+  par[L.slot(L.M_rho())] = cln::abs(in[L.rho_hat()]) * f_rho;
+  const std::vector<Q> aux = aux_values(L, in, par, r, s);
   const auto value = [&](std::uint32_t v) {
     if (L.is_input(v)) return in[v];
     if (L.is_aux(v)) return aux[v - L.in.size()];
     return par[v - Layout::kParamBase];
   };
-  const auto outs = evaluate<F>(*D->dag, D->out, value, [](const Rational& x0) { return fl(x0); });
-  const F u = outs[0];
-  const std::vector<F> theta_hat_dot(outs.begin() + 1, outs.begin() + 1 + q);
-  const F rho_hat_dot = outs[1 + q];
-  const std::vector<F> eta_dot(outs.begin() + 2 + q, outs.begin() + 2 + q + n);
-  const std::vector<F> lambda_dot(outs.begin() + 2 + q + n, outs.begin() + 2 + q + 2 * n);
-  std::vector<F> x_dot(n);
-  const F y = x[0];
+  const auto outs = evaluate<Q>(*D->dag, D->out, value, [](const Rational& x0) { return x0; });
+  const Q u = outs[0];
+  const std::vector<Q> theta_hat_dot(outs.begin() + 1, outs.begin() + 1 + q);
+  const Q rho_hat_dot = outs[1 + q];
+  const std::vector<Q> eta_dot(outs.begin() + 2 + q, outs.begin() + 2 + q + n);
+  const std::vector<Q> lambda_dot(outs.begin() + 2 + q + n, outs.begin() + 2 + q + 2 * n);
+  std::vector<Q> x_dot(n);
+  const Q y = x[0];
   for (int i = 0; i < n; ++i) {
-    x_dot[i] = (i + 1 < n ? x[i + 1] : fl(0.0)) - a(n - 1 - i) * y;
+    x_dot[i] = (i + 1 < n ? x[i + 1] : Q(0)) - a(n - 1 - i) * y;
     if (i >= rho - 1) x_dot[i] = x_dot[i] + b(m - (i - (rho - 1))) * u;
   }
-  const auto A0 = [&](const std::vector<F>& v) {
-    std::vector<F> rr(n);
-    for (int i = 0; i < n; ++i) rr[i] = (i + 1 < n ? v[i + 1] : fl(0.0)) - k[i] * v[0];
+  const auto A0 = [&](const std::vector<Q>& v) {
+    std::vector<Q> rr(n);
+    for (int i = 0; i < n; ++i) rr[i] = (i + 1 < n ? v[i + 1] : Q(0)) - k[i] * v[0];
     return rr;
   };
-  const auto x_hat = [&](const std::vector<F>& et, const std::vector<F>& la) {
-    std::vector<F> rr(n, fl(0.0)), Ae = et, Al = la;
+  const auto x_hat = [&](const std::vector<Q>& et, const std::vector<Q>& la) {
+    std::vector<Q> rr(n, Q(0)), Ae = et, Al = la;
     for (int i = 0; i <= n; ++i) {
-      const F ai = i < n ? a(i) : fl(1.0);
+      const Q ai = i < n ? a(i) : Q(1);
       for (int l = 0; l < n; ++l) rr[l] = rr[l] - ai * Ae[l];
       if (i <= m)
         for (int l = 0; l < n; ++l) rr[l] = rr[l] + b(i) * Al[l];
@@ -220,17 +245,17 @@ double robust_residual(const Spec& spec, std::uint64_t seed, double* scale_out, 
     return rr;
   };
   const auto xh = x_hat(eta, lambda);
-  F eps_sq = fl(0.0);
-  std::vector<F> eps(n);
+  Q eps_sq = Q(0);
+  std::vector<Q> eps(n);
   for (int i = 0; i < n; ++i) eps[i] = x[i] - xh[i], eps_sq = eps_sq + eps[i] * eps[i];
-  const F eps2 = n >= 2 ? eps[1] : fl(0.0);
+  const Q eps2 = n >= 2 ? eps[1] : Q(0);
   // Rates of the inputs, and of the function variables by the chain rule
   // through ‖θ̂‖ and |ρ̂| (their definition, independent of the design).
-  F s_dot = fl(0.0);
+  Q s_dot = Q(0);
   for (int j = 1; j <= q; ++j) s_dot = s_dot + in[L.theta_hat(j)] * theta_hat_dot[j - 1];
   s_dot = s_dot / s;
-  const F sr_dot = cln::minusp(in[L.rho_hat()]) ? F(-rho_hat_dot) : rho_hat_dot;
-  const auto tangent = [&](std::uint32_t v) -> F {
+  const Q sr_dot = cln::minusp(in[L.rho_hat()]) ? Q(-rho_hat_dot) : rho_hat_dot;
+  const auto tangent = [&](std::uint32_t v) -> Q {
     if (L.is_aux(v)) {
       const std::size_t i = v - L.in.size();
       if (i <= static_cast<std::size_t>(rho)) {
@@ -240,9 +265,9 @@ double robust_residual(const Spec& spec, std::uint64_t seed, double* scale_out, 
       if (i <= static_cast<std::size_t>(2 * rho + 2))
         return sigma_k(cln::abs(in[L.rho_hat()]), par[L.slot(L.M_rho())], par[L.slot(L.sigma_s_rho())], r,
                        static_cast<int>(i - (rho + 2)) + 1) * sr_dot;
-      return fl(0.0);
+      return Q(0);
     }
-    if (!L.is_input(v)) return fl(0.0);
+    if (!L.is_input(v)) return Q(0);
     if (v == L.y()) return x_dot[0];
     for (int j = 0; j <= rho; ++j)
       if (v == L.yr(j)) return j < rho ? in[L.yr(j + 1)] : yr_next;
@@ -259,50 +284,54 @@ double robust_residual(const Spec& spec, std::uint64_t seed, double* scale_out, 
   for (int i = 1; i <= rho; ++i) roots.push_back(D->w[i].id());
   roots.push_back(D->alpha_bar1.id());
   struct DF {
-    F v, d;
+    Q v, d;
     DF operator+(const DF& o) const { return {v + o.v, d + o.d}; }
     DF operator*(const DF& o) const { return {v * o.v, v * o.d + d * o.v}; }
   };
   const auto duals = evaluate<DF>(
       *D->dag, roots, [&](std::uint32_t v) { return DF{value(v), tangent(v)}; },
-      [](const Rational& x0) { return DF{fl(x0), fl(0.0)}; });
-  F lhs = fl(0.0), rhs = fl(0.0), scale = fl(0.0);
+      [](const Rational& x0) { return DF{x0, Q(0)}; });
+  Q lhs = Q(0), rhs = Q(0), scale = Q(0);
   for (int i = 1; i <= rho; ++i) {
     const DF& z = duals[i - 1];
-    const F w = duals[rho + i - 1].v;
+    const Q w = duals[rho + i - 1].v;
     lhs = lhs + z.v * z.d - eps_sq / (4 * d[i]);
-    const F term = c[i] * z.v * z.v + d[i] * w * w * z.v * z.v + w * z.v * eps2 + eps_sq / (4 * d[i]);
+    const Q term = c[i] * z.v * z.v + d[i] * w * w * z.v * z.v + w * z.v * eps2 + eps_sq / (4 * d[i]);
     rhs = rhs - term;
     scale = scale + cln::abs(z.v * z.d) + cln::abs(term);
   }
-  std::vector<F> theta_tilde(q);
+  std::vector<Q> theta_tilde(q);
   for (int i = 0; i < q; ++i) {
     theta_tilde[i] = theta[D->unknown[i]] - in[L.theta_hat(i + 1)];
     lhs = lhs - theta_tilde[i] * theta_hat_dot[i] / Gdiag[i];  // Γ diagonal here
   }
-  const F rho_tilde = 1 / b_m - in[L.rho_hat()];
+  const Q rho_tilde = 1 / b_m - in[L.rho_hat()];
   lhs = lhs - cln::abs(b_m) / gamma * rho_tilde * rho_hat_dot;
   // The robust extra terms.
-  const F yab = in[L.yr(1)] + duals[2 * rho].v;
-  const F bm_used = rho == 1 ? b_m : in[L.theta_hat(1)];
+  const Q yab = in[L.yr(1)] + duals[2 * rho].v;
+  const Q bm_used = rho == 1 ? b_m : in[L.theta_hat(1)];
   rhs = rhs - g0 * sgn_b * bm_used * yab * yab * duals[0].v * duals[0].v;
-  F th_th = fl(0.0);
+  Q th_th = Q(0);
   for (int i = 0; i < q; ++i) th_th = th_th + theta_tilde[i] * in[L.theta_hat(i + 1)];
   rhs = rhs + aux[0] * th_th + cln::abs(b_m) * aux[static_cast<std::size_t>(rho + 2)] * rho_tilde * in[L.rho_hat()];
   *scale_out = cln::double_approx(scale + cln::abs(lhs));
-  return cln::double_approx(lhs - rhs);
+  return lhs - rhs;
 }
 
 TEST_CASE("robust design: the exact Lyapunov identity of spec section 4", "[robust]") {
   for (const RobustCase& rc : kRobustCases) {
     const Spec spec = make_spec(rc.n, rc.rho, rc.known, DesignKind::Robust, "");
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      double scale = 0;
-      const double res = robust_residual(spec, seed, &scale);
-      INFO("case " << rc.id << " seed " << seed << ": residual " << res << ", scale " << scale);
-      CHECK(std::fabs(res) <= 1e-100 * scale);
-    }
-    std::printf("robust Lyapunov identity: %-10s holds to 1e-100 (relative) at 3 states\n", rc.id);
+    // Every pair of σ regions (θ̂ law × ρ̂ law), one random state each.
+    const Rational f[3] = {Rational(13) / 10, Rational(7) / 10, Rational(3) / 10};
+    std::uint64_t seed = 0;
+    for (const Rational& ft : f)
+      for (const Rational& fr : f) {
+        double scale = 0;
+        const Rational res = robust_residual(spec, ++seed, &scale, Fault::None, ft, fr);
+        INFO("case " << rc.id << " seed " << seed << ": residual " << cln::double_approx(res) << ", scale " << scale);
+        CHECK(cln::zerop(res));
+      }
+    std::printf("robust Lyapunov identity: %-10s holds exactly at 9 states (all sigma regions)\n", rc.id);
   }
 }
 
@@ -311,8 +340,8 @@ TEST_CASE("robust design: the identity rejects a design without Upsilon_2's sigm
     if (rc.rho < 2) continue;
     const Spec spec = make_spec(rc.n, rc.rho, rc.known, DesignKind::Robust, "");
     double scale = 0;
-    const double res = robust_residual(spec, 1, &scale, Fault::DropUpsilonRho);
-    INFO("case " << rc.id << ": residual " << res << ", scale " << scale);
-    CHECK(std::fabs(res) > 1e-90 * scale);  // the correct design: below 1e-100
+    const Rational res = robust_residual(spec, 1, &scale, Fault::DropUpsilonRho);
+    INFO("case " << rc.id << ": residual " << cln::double_approx(res) << ", scale " << scale);
+    CHECK(!cln::zerop(res));  // the correct design: exactly zero
   }
 }
