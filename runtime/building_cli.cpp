@@ -50,6 +50,7 @@ DIR/report.json, DIR/cases/*.csv and PNG figures (docs/building.md).
   --monte-carlo N        also N structures drawn from the intervals (default 0)
   --seed S               seed of the draws (default 1)
   --spread R             intervals nominal * [1 - R, 1 + R] (default 0.2; alpha clipped to [0, 1])
+  --interval P=LO:HI,... these intervals instead (P: m1 m2 k1 k2 c1 c2 k0 alpha, SI units; the rest from --spread)
   --n-exp n              Bouc-Wen exponent n of (4.6) (default 1)
   --filter-pole A        K(s) = (s + A)^4 (default 60)
   --k K1,K2,K3,K4        K(s) = s^4 + K1 s^3 + K2 s^2 + K3 s + K4 instead (Hurwitz)
@@ -121,7 +122,7 @@ bool hurwitz4(const std::array<double, 4>& k) {
 
 struct Args {
   std::string record, out, coords = "both", gains = "5,10,15,20,25,30", d_rule = "equal";
-  std::string header, cache, cxx, k;
+  std::string header, cache, cxx, k, interval;
   std::uint64_t synthetic_seed = 1, seed = 1;
   int monte_carlo = 0, threads = 0, substeps = 0;
   double spread = 0.2, n_exp = 1, pole = 60, gamma = 30, Gamma = 30, sigma_t = 40, sigma_r = 40;
@@ -164,7 +165,7 @@ Args parse(int argc, char** argv) {
     static const char* with_value[] = {"--record", "--synthetic-seed", "--coords", "--gains", "--out", "--monte-carlo",
                                        "--seed", "--spread", "--n-exp", "--filter-pole", "--k", "--d-rule", "--gamma",
                                        "--Gamma", "--sigma-s", "--u-unit", "--m-theta", "--m-rho", "--substeps",
-                                       "--h-lambda", "--threads", "--header", "--cache", "--cxx"};
+                                       "--h-lambda", "--threads", "--header", "--cache", "--cxx", "--interval"};
     bool known = false;
     for (const char* w : with_value) known = known || opt == w;
     if (!known) throw Usage("unknown option " + opt + " (see --help)");
@@ -203,6 +204,7 @@ Args parse(int argc, char** argv) {
   get("--cache", a.cache, str);
   get("--cxx", a.cxx, str);
   get("--k", a.k, str);
+  get("--interval", a.interval, str);
   get("--synthetic-seed", a.synthetic_seed, seed);
   get("--seed", a.seed, seed);
   get("--monte-carlo", a.monte_carlo, nonneg_int);
@@ -227,6 +229,35 @@ Args parse(int argc, char** argv) {
   if (!a.record.empty() && seen.count("--synthetic-seed")) throw Usage("--synthetic-seed is for the synthetic record; drop --record");
   if (a.header.empty() && (seen.count("--cache") || seen.count("--cxx"))) throw Usage("--cache and --cxx are for --header");
   return a;
+}
+
+// --interval m1=LO:HI,alpha=LO:HI,...: the intervals of Section 4.4.2 by name.
+void set_intervals(BuildingIntervals& box, const std::string& spec) {
+  const std::pair<const char*, Interval*> slots[] = {{"m1", &box.m1}, {"m2", &box.m2}, {"k1", &box.k1},
+                                                     {"k2", &box.k2}, {"c1", &box.c1}, {"c2", &box.c2},
+                                                     {"k0", &box.k0}, {"alpha", &box.alpha}};
+  std::map<std::string, int> seen;
+  std::size_t pos = 0;
+  while (pos <= spec.size()) {
+    const std::size_t comma = std::min(spec.find(',', pos), spec.size());
+    const std::string item = spec.substr(pos, comma - pos);
+    pos = comma + 1;
+    const std::size_t eq = item.find('='), colon = item.find(':');
+    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+      throw Usage("--interval: '" + item + "' is not P=LO:HI");
+    const std::string name = item.substr(0, eq);
+    Interval* dst = nullptr;
+    for (const auto& [n, slot] : slots)
+      if (name == n) dst = slot;
+    if (!dst) throw Usage("--interval: unknown parameter '" + name + "' (m1 m2 k1 k2 c1 c2 k0 alpha)");
+    if (seen[name]++) throw Usage("--interval: " + name + " given twice");
+    const double lo = number(item.substr(eq + 1, colon - eq - 1), "--interval " + name);
+    const double hi = number(item.substr(colon + 1), "--interval " + name);
+    if (!(lo <= hi)) throw Usage("--interval " + name + ": LO must not exceed HI");
+    if (name == "alpha" ? !(lo >= 0 && hi <= 1) : !(lo > 0))
+      throw Usage("--interval " + name + (name == "alpha" ? ": must lie in [0, 1]" : ": must be > 0"));
+    *dst = Interval{lo, hi};
+  }
 }
 
 int run(const Args& a, const std::string& prog, const std::string& command) {
@@ -262,7 +293,8 @@ int run(const Args& a, const std::string& prog, const std::string& command) {
   b.gains.sigma_s_rho = a.sigma_r;
   b.u_unit = a.u_unit;
   const double U = a.u_unit > 0 ? a.u_unit : b.nominal.m1;
-  const BuildingIntervals box = BuildingIntervals::around(b.nominal, a.spread);
+  BuildingIntervals box = BuildingIntervals::around(b.nominal, a.spread);
+  if (!a.interval.empty()) set_intervals(box, a.interval);
   b.M_theta = a.m_theta;  // 0: ‖θ(nominal)‖ (run_building)
   b.M_rho = a.m_rho > 0 ? a.m_rho : box_m_rho(box, U);
   b.substeps = a.substeps;

@@ -587,6 +587,15 @@ std::string write_sweep_report(const std::string& dir_s, const GroundMotion& gm,
                   gm.name, info.record_path.empty() ? " (built-in synthetic)" : " (" + info.record_path + ")", gm.dt,
                   gm.acc.size(), gm.duration(), pga, pga / kGravity, pgv, pgd));
   out(fmt::format("Controller: {}; robust design of Figure 4.3, y_r ≡ 0.\n\n", info.controller));
+  if (o.coords.size() == 1) {
+    const bool rel = o.coords[0] == Coords::relative;
+    out(fmt::format("Only {} coordinates were run (`--coords {}`): this report has Tables {} and {} and the "
+                    "{}-coordinate column of Table 4.8, and Figures {} and 4.11; `--coords both` adds Tables {} and {} "
+                    "and Figures {}.\n\n",
+                    coords_name(o.coords[0]), coords_name(o.coords[0]), rel ? "4.4" : "4.5", rel ? "4.6" : "4.7",
+                    coords_name(o.coords[0]), rel ? "4.5, 4.7, 4.9" : "4.6, 4.8, 4.10", rel ? "4.5" : "4.4",
+                    rel ? "4.7" : "4.6", rel ? "4.6, 4.8 and 4.10" : "4.5, 4.7 and 4.9"));
+  }
   {
     const auto& k = b.k;
     out("| setting | value |\n|---|---|\n");

@@ -150,8 +150,11 @@ TEST_CASE("building sweep on Taft: every closed-loop signal is bounded", "[build
     REQUIRE(c.run.ok);
     CHECK(c.retries == 0);
     for (double v : c.run.state_peak) CHECK(std::isfinite(v));
-    // Displacements and drift: below the uncontrolled 8 cm and 0.5 mm by a margin.
+    // Bounded: fixed ceilings above every case (the uncontrolled base moves
+    // 8.0 cm, the relative-coordinate drift reaches 2.2 mm at G = 30), and a
+    // controlled base moves less than the uncontrolled one of its coordinates.
     CHECK(c.run.peak.base < 0.1);
+    if (c.controlled()) CHECK(c.run.peak.base < uncontrolled_of(cases, c.coords).run.peak.base);
     CHECK(c.run.peak.structure < 0.1);
     CHECK(c.run.peak.drift < 5e-3);
     CHECK(c.run.peak.u_over_m1 < 10);  // m/s²
@@ -302,6 +305,45 @@ TEST_CASE("building report: report.json holds the cases of the contract", "[buil
   CHECK(j["monte_carlo"]["cases"].size() == 6);
   CHECK(fs::exists(out + "/report.md"));
   CHECK(fs::exists(out + "/figures.gp"));
+}
+
+TEST_CASE("building Monte Carlo: --interval sets the boxes by name", "[building]") {
+  // m1, m2 and alpha pinned, k0 in a given box, the rest from --spread 0:
+  // with every box a point, each draw is the nominal structure, so the
+  // spread collapses onto the nominal sweep (sd 0, min = max = the case).
+  TempDir t;
+  const std::string out = (t.dir / "iv").string();
+  const BuildingParams p{};
+  char pin[256];
+  std::snprintf(pin, sizeof pin, "m1=%.17g:%.17g,m2=%.17g:%.17g,alpha=%.17g:%.17g,k0=%.17g:%.17g", p.m1, p.m1, p.m2,
+                p.m2, p.iso.alpha, p.iso.alpha, p.iso.k0, p.iso.k0);
+  REQUIRE(cli({"--out", out, "--coords", "absolute", "--gains", "10", "--no-plots", "--no-csv", "--quiet",
+               "--monte-carlo", "2", "--spread", "0", "--interval", pin}) == 0);
+  std::ifstream f(out + "/report.json");
+  REQUIRE(f);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  const auto& iv = j["monte_carlo"]["intervals"];
+  CHECK(iv["m1"][0] == p.m1);
+  CHECK(iv["k0"][1] == p.iso.k0);
+  CHECK(iv["k2"][0] == p.k2);  // --spread 0
+  REQUIRE(j["monte_carlo"]["cases"].size() == j["cases"].size());
+  for (std::size_t i = 0; i < j["cases"].size(); ++i) {
+    const auto& mc = j["monte_carlo"]["cases"][i]["peak"]["base"];
+    INFO("case " << i << ": " << mc.dump());
+    CHECK(mc["sd"].get<double>() == Approx(0).margin(1e-15));
+    CHECK(mc["max"].get<double>() == Approx(j["cases"][i]["peak"]["base"].get<double>()).epsilon(1e-12));
+  }
+  // A real box: the draws lie in it and spread the table.
+  const std::string out2 = (t.dir / "iv2").string();
+  REQUIRE(cli({"--out", out2, "--coords", "absolute", "--gains", "10", "--no-plots", "--no-csv", "--quiet",
+               "--monte-carlo", "3", "--interval", "k1=1.0e7:1.4e7,alpha=0.3:0.7"}) == 0);
+  std::ifstream f2(out2 + "/report.json");
+  const nlohmann::json j2 = nlohmann::json::parse(f2);
+  CHECK(j2["monte_carlo"]["intervals"]["k1"][1] == 1.4e7);
+  CHECK(j2["monte_carlo"]["cases"][0]["peak"]["base"]["sd"].get<double>() > 0);
+  // Bad intervals: one-line error, exit 2.
+  for (const char* bad : {"m1=1:0", "m9=1:2", "m1=1", "alpha=0.5:1.5", "k0=-1:2", "m1=1:2,m1=1:2", "c1=a:b"})
+    CHECK(cli({"--out", out2, "--interval", bad}) == 2);
 }
 
 TEST_CASE("building command line: bad input exits with 2", "[building]") {

@@ -96,8 +96,10 @@ TEST_CASE("building: uncontrolled on Taft, relative and absolute agree", "[build
     dd = std::max({dd, std::abs(o.y1 - q.y1), std::abs(o.y2 - q.y2), std::abs(o.x1 - q.x1)});
     dv = std::max({dv, std::abs(o.vy1 - q.vy1), std::abs(o.vy2 - q.vy2)});
     dz = std::max(dz, std::abs(o.z - q.z));
-    CHECK(rel.measured(sr.data()) == sr[0]);  // y1
-    CHECK(abs.measured(sa.data()) == sa[0]);  // x1
+    // What the controller sees: y1 in relative, x1 in absolute coordinates.
+    CHECK(rel.measured(sr.data()) == o.y1);
+    CHECK(abs.measured(sa.data()) == Approx(q.x1).margin(1e-15));  // x1 = (x1 − d) + d in outputs()
+    if (std::abs(o.x1 - o.y1) > 1e-9) CHECK(rel.measured(sr.data()) != o.x1);  // not x1 once the ground moves
     if (k == N) break;
     rel.rk4_step(sr.data(), t, h, g, 0.0);
     abs.rk4_step(sa.data(), t, h, g, 0.0);

@@ -212,6 +212,19 @@ check "kappa_1/nu.png is a non-empty PNG file" is_png "$rep/kappa_1/nu.png"
 check "sensitivity.csv has the column nu_1_J" header_contains "$rep/kappa_1/sensitivity.csv" nu_1_J
 check "report.md has the Table 5.1 comparison" grep -q 'thesis Table 5.1' "$rep/report.md"
 
+# tfsim building: the dispatch to the Section 4.5 sweep (synthetic record).
+bld=$OUT/building
+"$tfsim" building --coords absolute --gains 10 --no-plots --no-csv --quiet --out "$bld" >"$tmp/stdout" 2>"$tmp/stderr"
+RC=$?
+check "tfsim building exits 0 (got $RC)" [ "$RC" -eq 0 ]
+check "tfsim building writes report.json" [ -s "$bld/report.json" ]
+check "tfsim building's report says what --coords both adds" grep -q 'coords both. adds Tables 4.4 and 4.6' "$bld/report.md"
+"$tfsim" building --out "$bld" --interval m9=1:2 >"$tmp/stdout" 2>"$tmp/stderr"
+RC=$?
+check "tfsim building: bad --interval exits 2 (got $RC)" [ "$RC" -eq 2 ]
+check "tfsim building: one error line naming the parameter" \
+  bash -c '[ "$(wc -l <"$1")" -eq 1 ] && grep -q "^tfsim building: error: --interval: unknown parameter .m9." "$1"' _ "$tmp/stderr"
+
 echo
 if [ $fails -eq 0 ]; then echo "all tfsim CLI checks pass"; else echo "$fails tfsim CLI check(s) failed"; fi
 exit $((fails > 0))
