@@ -103,6 +103,7 @@ ClosedLoop::ClosedLoop(const Controller& ctl, Plant plant, std::vector<int> unkn
   if (!perturb_.slot.empty()) perturb_slot_ = ctl_.in_slot(perturb_.slot);
   in_.assign(ctl_.in.size(), 0.0);
   out_.assign(ctl_.out.size(), 0.0);
+  out_clean_.assign(ctl_.out.size(), 0.0);
   names_ = make_state_names(n, qq, ref_.order());
 }
 
@@ -161,8 +162,15 @@ void ClosedLoop::rhs(const double* s, double t, double* ds) {
   for (int i = 0; i < q(); ++i) ds[theta0() + i] = out[o_theta_dot_[i]];
   ds[rho_hat0()] = out[o_rho_hat_dot_];
   ref_.derivative(t, s + ref0(), ds + ref0());
+  // ‖z‖₂ integrates the true z, from the unperturbed law (one more
+  // evaluation, only when a perturbation is active).
+  const double* zs = out;
+  if (perturb_slot_ >= 0) {
+    eval(s, t, /*perturbed=*/false, out_clean_.data());
+    zs = out_clean_.data();
+  }
   double z2 = 0;
-  for (int i = 0; i < rho(); ++i) z2 += out[o_z_[i]] * out[o_z_[i]];
+  for (int i = 0; i < rho(); ++i) z2 += zs[o_z_[i]] * zs[o_z_[i]];
   ds[int_z2_] = z2;
 }
 

@@ -129,7 +129,7 @@ class ClosedLoop {
   Eigen::MatrixXd eta_pow_, lam_pow_;
   Eigen::VectorXd omega_full_, theta_full_;
   std::vector<double> par_;
-  std::vector<double> in_, out_;
+  std::vector<double> in_, out_, out_clean_;  // out_clean_: the unperturbed law, for ‖z‖₂
   // Slots.
   int s_y_, s_rho_hat_, o_u_, o_rho_hat_dot_;
   std::vector<int> s_yr_, s_eta_, s_lambda_, s_theta_, o_theta_dot_, o_z_;

@@ -227,6 +227,9 @@ LoadResult load_controller(const std::string& header_path, const CompileOptions&
   const fs::path base = fs::absolute(opt.cache_dir.empty() ? default_cache_dir() : opt.cache_dir, ec);
   const fs::path dir = base / r.key, so = dir / (name + ".so");
   r.so_path = so.string();
+  r.compile_command = cxx + " -std=c++17";
+  for (const std::string& f : opt.flags) r.compile_command += " " + f;
+  r.compile_command += " -fPIC -shared";
   r.cache_hit = fs::exists(so, ec);
   if (!r.cache_hit) {
     fs::create_directories(dir, ec);

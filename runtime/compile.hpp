@@ -23,6 +23,7 @@ struct LoadResult {
   std::string key;             // hex content hash
   bool cache_hit = false;      // true: the compiler was not run
   double compile_seconds = 0;  // 0 on a cache hit
+  std::string compile_command;  // the compiler and flags that built so_path (hashed into key)
 };
 
 // $TFGEN_CACHE_DIR, else $XDG_CACHE_HOME/tfgen, else $HOME/.cache/tfgen,

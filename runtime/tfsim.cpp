@@ -45,6 +45,7 @@ struct Args {
   std::string integrator = "adaptive";
   double dt = 1e-3, rtol = 1e-9, atol = 1e-12, t_end = 20, sample = 0.01, bound = 1e6, tail_from = -1;
   double ref_xi = 0.7, ref_omega = 4.9;
+  bool tail_from_given = false;
   std::uint64_t seed = 1;
   std::string out, cache, cxx;
   std::string report, sensitivity_input = "eta[1]";
@@ -147,6 +148,7 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
   const int rho = src.n - src.m;
   Reference ref;
   ref.D = thesis_reference_filter(rho, a.ref_xi, a.ref_omega);
+  if (!is_hurwitz(ref.D)) throw BadInput("the reference filter is not stable (--ref-xi, --ref-omega)");
   try {
     ref.r = parse_signal(a.reference);
   } catch (const std::exception& e) {
@@ -164,7 +166,13 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
   ClosedLoop loop(loaded.controller, pl, src.unknown, gains, ref, parse_perturb(a.perturb, loaded.controller, a.seed));
   std::vector<double> s = loop.default_state();
   apply_init(a.init, loop, s);
-  if (a.trajectory_init) loop.initialize_trajectory(s);
+  if (a.trajectory_init) {
+    try {
+      loop.initialize_trajectory(s);
+    } catch (const std::runtime_error& e) {
+      throw BadInput(std::string("--trajectory-init: ") + e.what());
+    }
+  }
 
   SimOptions so;
   if (a.integrator == "rk4") so.method = Method::RK4;
@@ -195,7 +203,7 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
   if (!res.finished) sum["divergence"] = {{"t", res.failed_time}, {"signal", res.failed_signal}, {"message", res.failure}};
   sum["controller"] = {{"name", loaded.controller.name}, {"header", fs::absolute(src.header).string()},
                        {"shared_object", loaded.so_path}, {"key", loaded.key}, {"cache_hit", loaded.cache_hit},
-                       {"compile_seconds", loaded.compile_seconds}, {"n", src.n}, {"m", src.m}, {"rho", rho},
+                       {"compile_seconds", loaded.compile_seconds}, {"compile_command", loaded.compile_command}, {"n", src.n}, {"m", src.m}, {"rho", rho},
                        {"q", static_cast<int>(src.unknown.size())}};
   json known = json::object();
   for (const auto& [i, v] : src.known) known[theta_names(src.n, src.m)[i]] = v;
@@ -274,6 +282,14 @@ int run(const Args& a) {
     throw BadInput("--t-end, --dt, --sample must be > 0 and --sample >= --dt");
   if (!(a.rtol > 0) || !(a.atol > 0)) throw BadInput("--rtol and --atol must be > 0");
   if (a.integrator != "rk4" && a.integrator != "adaptive") throw BadInput("--integrator must be rk4 or adaptive");
+  if (!(a.bound > 0) || !std::isfinite(a.bound)) throw BadInput("--bound must be a finite number > 0");
+  if (a.tail_from_given && (!(a.tail_from >= 0) || !(a.tail_from <= a.t_end)))
+    throw BadInput("--tail-from must lie in [0, --t-end]");
+  if (!(a.ref_xi > 0) || !std::isfinite(a.ref_xi) || !(a.ref_omega > 0) || !std::isfinite(a.ref_omega))
+    throw BadInput("--ref-xi and --ref-omega must be finite and > 0 (the reference filter must be stable)");
+  if (a.perturb.find(":random") != std::string::npos && a.integrator != "rk4")
+    throw BadInput("--perturb ...:random draws fresh noise at every evaluation, which defeats the adaptive step "
+                   "control: give --integrator rk4 (and a --dt)");
   const bool report = !a.report.empty();
   if (report) {
     if (a.report != "sensitivity") throw BadInput("--report: the only report is 'sensitivity'");
@@ -385,7 +401,9 @@ std::string command_line(int argc, char** argv) {
 int main(int argc, char** argv) {
   // `tfsim building ...`: the base-isolated building of Chapter 4 (docs/building.md).
   if (argc > 1 && std::string(argv[1]) == "building") return tfgen::rt::building_main(argc - 1, argv + 1);
-  CLI::App app{"tfsim: simulate a tuning-functions adaptive controller in closed loop (docs/runtime.md)", "tfsim"};
+  CLI::App app{"tfsim: simulate a tuning-functions adaptive controller in closed loop (docs/runtime.md).\n"
+               "`tfsim building --help`: the base-isolated building of Chapter 4 (docs/building.md).",
+               "tfsim"};
   Args a;
   app.add_option("--n", a.n, "plant order n (generates the controller)");
   app.add_option("--rho", a.rho, "relative degree rho");
@@ -393,16 +411,20 @@ int main(int argc, char** argv) {
   app.add_option("--name", a.name, "controller name (default tf_n<n>_m<m>)");
   app.add_option("--header", a.header, "use this generated header (and its .json manifest) instead of generating");
   app.add_option("--plant", a.plant, "true plant coefficients, e.g. b0=1,a2=1,a1=5 (all unknown ones)")->required();
-  app.add_option("--gains", a.gains, "kappa=K (c=d=gamma=K, Gamma=K I), then c=, d=, gamma=, Gamma=, c[i]=, Gamma[i][j]=");
+  app.add_option("--gains", a.gains,
+                 "kappa=K[,K2...] (c=d=gamma=K, Gamma=K I; several: one run each), then c=, d=, gamma=, Gamma=, "
+                 "c[i]=, d[i]=, Gamma[i][j]=");
   app.add_option("--k", a.k, "filter gains k1,...,kn (default: K(s) = (s+4)^n)");
-  app.add_option("--init", a.init, "initial values by name: x[1]=..,eta[2]=..,theta_hat[1]=..,rho_hat=..");
+  app.add_option("--init", a.init,
+                 "initial values by state name: x[i], eta[i], lambda[i], theta_hat[i], rho_hat, yr[j] (e.g. x[1]=0.1)");
   app.add_flag("--trajectory-init", a.trajectory_init, "set yr(0), yr'(0), ... so that z(0) = 0 ((2.112)-(2.114))");
   app.add_option("--reference", a.reference, "signal r filtered into y_r: step, step:A, sine:A,f, file:PATH (default step)");
   app.add_option("--ref-xi", a.ref_xi, "damping of the reference filter's factors (default 0.7)");
   app.add_option("--ref-omega", a.ref_omega, "natural frequency of the reference filter's factors (default 4.9)");
   app.add_option("--disturbance", a.disturbance, "output disturbance p(t): step:A, sine:A,f, file:PATH");
-  app.add_option("--perturb", a.perturb, "VAR=EPS[:random]: perturb one input of the control law (Figure 5.1)");
-  app.add_option("--seed", a.seed, "seed of the random perturbation (default 1)");
+  app.add_option("--perturb", a.perturb,
+                 "VAR=EPS[:const|:random]: add EPS (or fresh noise in [-EPS, EPS], rk4 only) to one input of the law");
+  app.add_option("--seed", a.seed, "seed of the random perturbation (default 1)")->check(CLI::NonNegativeNumber);
   app.add_option("--integrator", a.integrator, "adaptive (default, Dormand-Prince 5(4)) or rk4 (fixed step)");
   app.add_option("--dt", a.dt, "RK4 step; first step of the adaptive method (default 1e-3)");
   app.add_option("--rtol", a.rtol, "adaptive: relative tolerance (default 1e-9)");
@@ -410,7 +432,7 @@ int main(int argc, char** argv) {
   app.add_option("--t-end", a.t_end, "simulated time in s (default 20)");
   app.add_option("--sample", a.sample, "output interval in s (default 0.01)");
   app.add_option("--bound", a.bound, "stop when |u| or a state exceeds this (default 1e6)");
-  app.add_option("--tail-from", a.tail_from, "also report |y - yr|inf over t >= this (default 0.75 t_end)");
+  auto* tail = app.add_option("--tail-from", a.tail_from, "also report |y - yr|inf over t >= this (default 0.75 t_end)");
   app.add_flag("--allow-nonminimum-phase", a.allow_nmp, "run even if B(s) is not Hurwitz (warns)");
   app.add_flag("--no-plots", a.no_plots, "skip the PNG figures");
   app.add_flag("--quiet", a.quiet, "print nothing on success");
@@ -418,7 +440,7 @@ int main(int argc, char** argv) {
   app.add_option("--eps", a.eps, "report: the perturbation epsilon of Dx (default 1e-7)");
   app.add_option("--sensitivity-input", a.sensitivity_input, "report: the input x of the symbolic analysis (default eta[1])");
   app.add_option("--out", a.out, "output directory")->required();
-  app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR or ~/.cache/tfgen)");
+  app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR, $XDG_CACHE_HOME/tfgen or ~/.cache/tfgen)");
   app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
   try {
     app.parse(argc, argv);
@@ -430,6 +452,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tfsim: error: %s\n", msg.c_str());
     return 2;
   }
+  a.tail_from_given = tail->count() > 0;
   a.command = command_line(argc, argv);
   try {
     return run(a);

@@ -71,9 +71,10 @@ TEST_CASE("closed loop: bounded, tracks, V non-increasing, norms below the bound
       so.t_end = 20.0;
       RunStats st;
       st.tail_from = 15.0;
-      st.V_tol = 100 * (so.atol + so.rtol * 27.0);
       double V_prev = INFINITY, worst_rise = -INFINITY, max_abs = 0;
       const SimResult res = simulate(loop, loop.default_state(), so, [&](const double* s, const Signals& g) {
+        // What Dormand–Prince may get wrong at this run's own scale V(0).
+        if (g.t == 0.0) st.V_tol = 100 * (so.atol + so.rtol * std::max(1.0, g.V));
         st.add(loop, s, g);
         worst_rise = std::max(worst_rise, g.V - V_prev);
         V_prev = g.V;
@@ -138,18 +139,20 @@ TEST_CASE("the runtime's K-filters and ᾱ_1 agree with the generated eval", "[r
         const std::string& name = C.in[i];
         in[i] = name == "y" ? s[0] : s[loop.state_index(name)];
       }
-      std::vector<double> par;  // not needed: compare through the loop's own eval
-      (void)par;
+      // The generated code's own filter derivatives, at the same point.
+      C.eval(in.data(), loop.params().data(), out.data());
       for (int i = 1; i <= loop.n(); ++i) {
-        const int e = loop.state_index("eta[" + std::to_string(i) + "]");
-        const int l = loop.state_index("lambda[" + std::to_string(i) + "]");
-        // A0 v + e_n y by hand.
-        const double k = loop.gains().k[i - 1];
-        const double eta_dot = -k * s[loop.eta0()] + (i < loop.n() ? s[e + 1] : s[0]);
-        const double lam_dot = -k * s[loop.lambda0()] + (i < loop.n() ? s[l + 1] : g.u);
+        const std::string idx = "[" + std::to_string(i) + "]";
+        const int e = loop.state_index("eta" + idx), l = loop.state_index("lambda" + idx);
+        const double eta_dot = out[C.out_slot("eta_dot" + idx)], lam_dot = out[C.out_slot("lambda_dot" + idx)];
         CHECK(ds[e] == Approx(eta_dot).epsilon(1e-14).margin(1e-14));
         CHECK(ds[l] == Approx(lam_dot).epsilon(1e-14).margin(1e-14));
+        // and A0 v + e_n y (Table 2.1) by hand.
+        const double k = loop.gains().k[i - 1];
+        CHECK(ds[e] == Approx(-k * s[loop.eta0()] + (i < loop.n() ? s[e + 1] : s[0])).epsilon(1e-14).margin(1e-14));
+        CHECK(ds[l] == Approx(-k * s[loop.lambda0()] + (i < loop.n() ? s[l + 1] : g.u)).epsilon(1e-14).margin(1e-14));
       }
+      CHECK(g.u == out[C.out_slot("u")]);
       const double sgn = loop.plant().b[0] > 0 ? 1.0 : -1.0;
       const double rho_hat_dot = -loop.gains().gamma * sgn * (s[loop.ref0() + 1] + g.alpha_bar1) * g.z[0];
       CHECK(ds[loop.rho_hat0()] == Approx(rho_hat_dot).epsilon(1e-12).margin(1e-12));
@@ -191,6 +194,9 @@ TEST_CASE("trajectory initialization gives z(0) = 0", "[runtime][init]") {
       for (int j = 1; j < g.z.size(); ++j) scale = std::max(scale, std::fabs(s[loop.rho_hat0()] * s[loop.ref0() + j]));
       if (!all_random && loop.n() <= 4 && loop.rho() <= 3) REQUIRE(scale < 1e3);  // the issue's plants: terms O(1..100)
       for (int i = 0; i < g.z.size(); ++i) CHECK(std::fabs(g.z[i]) <= 1e-12 * scale);
+      // The issue's plants from a user's initial state: 1e-12 absolute.
+      if (!all_random && loop.n() <= 4 && loop.rho() <= 3)
+        for (int i = 0; i < g.z.size(); ++i) CHECK(std::fabs(g.z[i]) <= 1e-12);
     }
   }
   // ρ̂(0) = 0 makes (2.113) ill-posed: a clear error, not a NaN.
@@ -232,30 +238,71 @@ double max_abs(const std::vector<double>& u) {
 
 }  // namespace
 
+// The samples at t ≥ t0 (1 ms grid).
+std::vector<double> from(const std::vector<double>& u, double t0) {
+  return {u.begin() + static_cast<std::ptrdiff_t>(std::lround(t0 / 1e-3)), u.end()};
+}
+
+double max_dev(const std::vector<double>& v, const std::vector<double>& u) {
+  double d = 0;
+  for (std::size_t i = 0; i < u.size(); ++i) d = std::max(d, std::fabs(v[i] - u[i]));
+  return d;
+}
+
 TEST_CASE("Figure 5.1: a 1e-7 perturbation of eta[1] is harmless at kappa = 0.5 and corrupts u at kappa = 2",
           "[runtime][figure5.1]") {
-  // Chapter 5's constant perturbation ε(t) = 1e-7, added to η_1 at every
-  // evaluation of the control law in closed loop.
+  // The thesis's corruption comes from rounding, which is fresh at every
+  // evaluation: the seeded random mode (uniform in [−1e-7, 1e-7], a new draw
+  // at every evaluation of the control law) models it. The first 10 ms are
+  // left out, so that no single instant (u reaches −822 at t = 0 for κ = 2)
+  // decides the outcome.
+  Perturbation rnd;
+  rnd.slot = "eta[1]";
+  rnd.eps = 1e-7;
+  rnd.random = true;
+  rnd.seed = 1;
+  const auto u05 = from(u_of_run(0.5, {}), 0.01), u2 = from(u_of_run(2.0, {}), 0.01);
+  const auto v05 = from(u_of_run(0.5, rnd), 0.01), v2 = from(u_of_run(2.0, rnd), 0.01);
+  REQUIRE(u05.size() == v05.size());
+  REQUIRE(u2.size() == v2.size());
+  const double hf05 = hf_energy(v05), hf2 = hf_energy(v2);
+  const double dev05 = max_dev(v05, u05), dev2 = max_dev(v2, u2);
+  INFO("t >= 10 ms: HF energy of u " << hf05 << " (kappa 0.5), " << hf2 << " (kappa 2); max |u~ - u| " << dev05
+                                     << ", " << dev2 << "; max |u| " << max_abs(u05) << ", " << max_abs(u2));
+  CHECK(hf2 >= 100 * hf05);    // the issue's criterion
+  CHECK(dev2 >= 100 * dev05);  // and the same in the size of the corruption
+  // κ = 2: the corruption is larger than the control itself (visibly
+  // corrupted); κ = 0.5: the nominal u stands out of the noise.
+  CHECK(dev2 > 10 * max_abs(u2));
+  CHECK(dev05 < 0.25 * max_abs(u05));
+  // The same seed gives the same run.
+  CHECK(from(u_of_run(2.0, rnd), 0.01) == v2);
+}
+
+TEST_CASE("Figure 5.1, constant mode: a constant 1e-7 on eta[1] is a smooth offset, 100x larger at kappa = 2",
+          "[runtime][figure5.1]") {
+  // Chapter 5's constant ε(t) = 1e-7 is the experiment of Table 5.1. In
+  // closed loop, after the first 10 ms, it shifts u by a smooth offset that
+  // grows about 100x from κ = 0.5 to κ = 2 (measured 3.1e-3 → 0.31, max |u|
+  // ≈ 29) and adds no high-frequency energy worth the name (measured 0 % and
+  // 3 %): a constant perturbation does not corrupt u, rounding-like noise does.
   Perturbation p;
   p.slot = "eta[1]";
   p.eps = 1e-7;
-  const auto u05 = u_of_run(0.5, {}), u2 = u_of_run(2.0, {});
-  const auto v05 = u_of_run(0.5, p), v2 = u_of_run(2.0, p);
-  REQUIRE(u05.size() == v05.size());
-  REQUIRE(u2.size() == v2.size());
-  double dev05 = 0, dev2 = 0;  // max_t |ũ − u| / max_t |u|
-  for (std::size_t i = 0; i < u05.size(); ++i) dev05 = std::max(dev05, std::fabs(v05[i] - u05[i]));
-  for (std::size_t i = 0; i < u2.size(); ++i) dev2 = std::max(dev2, std::fabs(v2[i] - u2[i]));
-  dev05 /= max_abs(u05);
-  dev2 /= max_abs(u2);
-  const double hf05 = hf_energy(v05), hf2 = hf_energy(v2);
-  INFO("HF energy of u: " << hf05 << " (kappa 0.5), " << hf2 << " (kappa 2); deviation " << dev05 << ", " << dev2);
-  CHECK(hf2 >= 100 * hf05);    // the issue's criterion
-  CHECK(dev2 >= 100 * dev05);  // and the same in the size of the corruption
-  // κ = 0.5: the high-frequency part of u stays below 1e-3 of its size;
-  // κ = 2: above 10 % of it (visibly corrupted).
-  CHECK(std::sqrt(hf05) < 1e-3 * max_abs(u05));
-  CHECK(std::sqrt(hf2) > 0.1 * max_abs(u2));
+  double dev[2], hf_change[2];
+  int i = 0;
+  for (double kappa : {0.5, 2.0}) {
+    const auto u = from(u_of_run(kappa, {}), 0.01), v = from(u_of_run(kappa, p), 0.01);
+    dev[i] = max_dev(v, u) / max_abs(u);
+    hf_change[i] = std::fabs(hf_energy(v) / hf_energy(u) - 1);
+    ++i;
+  }
+  INFO("max |u~ - u| / max |u|: " << dev[0] << ", " << dev[1] << "; HF energy change " << hf_change[0] << ", "
+                                   << hf_change[1]);
+  CHECK(dev[1] > 50 * dev[0]);
+  CHECK(dev[1] < 0.02);
+  CHECK(hf_change[0] < 0.01);
+  CHECK(hf_change[1] < 0.1);
 }
 
 TEST_CASE("reference signals, the reference filter and the output disturbance", "[runtime][reference]") {

@@ -142,6 +142,15 @@ expect_error "unknown --init state"    "no state"               --init 'foo[1]=1
 expect_error "unknown --perturb input" "not an input"           --perturb 'eta[9]=1e-7'
 expect_error "bad --integrator"        "rk4 or adaptive"        --integrator euler
 expect_error "rho > n"                 ""                       --n 3 --rho 4
+expect_error "reference omega < 0"     "--ref-omega"            --ref-omega -1
+expect_error "reference omega = 0"     "--ref-omega"            --ref-omega 0
+expect_error "reference xi = 0"        "--ref-xi"               --ref-xi 0
+expect_error "--bound nan"             "--bound"                --bound nan
+expect_error "--bound 0"               "--bound"                --bound 0
+expect_error "--tail-from < 0"         "--tail-from"            --tail-from -1
+expect_error "--seed < 0"              "--seed"                 --seed -1
+expect_error "random perturbation with the adaptive method" "--integrator rk4" --perturb 'eta[1]=1e-7:random'
+expect_error "trajectory init with rho_hat(0) = 0" "--trajectory-init" --trajectory-init --init rho_hat=0
 run_tfsim '!--out'
 if [ "$RC" -eq 2 ]; then pass "missing --out -> $(head -n 1 "$tmp/stderr")"
 else fail "missing --out: exit status $RC (expected 2), stderr: $(cat "$tmp/stderr")"; fi
@@ -171,6 +180,21 @@ check "trajectory.csv header starts with t,y,yr,u,x[1]" \
   header_starts_with "$div/trajectory.csv" "t,y,yr,u,x[1]"
 check "trajectory.csv keeps the rows before the divergence (>= 2 lines)" \
   [ "$(cat "$div/trajectory.csv" 2>/dev/null | wc -l)" -ge 2 ]
+check "summary.json names the signal that left the bound" \
+  grep -q '"signal": "[a-z_]*\(\[[0-9]\]\)\?"' "$div/summary.json"
+# A user bound: the first signal above it stops the run, named, at its time.
+run_tfsim --gains kappa=0.5 --bound 20 --t-end 1 --out "$div/user_bound"
+check "a run past --bound 20 exits 1 (got $RC)" [ "$RC" -eq 1 ]
+sig=$(sed -n 's/^tfsim: diverged: \([a-z_]*\(\[[0-9]\]\)\?\) |.*| exceeds the bound 20 at t = .*/\1/p' "$tmp/stderr")
+check "stderr names the signal, its value, the bound 20 and the time ($(head -c 120 "$tmp/stderr"))" [ -n "$sig" ]
+check "summary.json names the same signal ($sig)" grep -qF "\"signal\": \"$sig\"" "$div/user_bound/summary.json"
+# Not finite: with no practical bound the RK4 blow-up ends in inf/NaN, which
+# is reported as such (never written as a NaN row).
+run_tfsim --gains kappa=2 --integrator rk4 --dt 1e-4 --t-end 1 --bound 1e300 --out "$div/nonfinite"
+check "a non-finite run exits 1 (got $RC)" [ "$RC" -eq 1 ]
+check "stderr says which signal is not finite ($(head -c 200 "$tmp/stderr"))" grep -q 'is not finite at t = ' "$tmp/stderr"
+check "trajectory.csv of the non-finite run has no nan or inf" \
+  bash -c '! grep -qi "nan\|inf" "$1"' _ "$div/nonfinite/trajectory.csv"
 
 echo "== 4. normal run"
 norm=$OUT/normal
