@@ -70,7 +70,7 @@ int run_sensitivity(const tfgen::Spec& spec, const std::string& which, const std
   // The code for every ν_ij, one header per input.
   for (const auto& s : results) {
     if (degrees_only) break;
-    const tfgen::SensitivityCode code = tfgen::sensitivity_code(spec, s.input);
+    const tfgen::SensitivityCode code = tfgen::sensitivity_code(spec, s.input, "", tfgen::k_argument(opt.k));
     tfgen::Generated g;
     g.header_file = code.name + ".hpp";
     g.header = code.header;
@@ -78,11 +78,12 @@ int run_sensitivity(const tfgen::Spec& spec, const std::string& which, const std
     g.manifest = tfgen::sensitivity_json(s) + "\n";
     tfgen::write_atomically(out, g);
   }
+  // JSON: one document, the input's object, or {"inputs": [...]} for all.
+  if (format == "json") {
+    std::printf("%s\n", (which == "all" ? tfgen::sensitivity_json(results) : tfgen::sensitivity_json(results[0])).c_str());
+    return 0;
+  }
   for (const auto& s : results) {
-    if (format == "json") {
-      std::printf("%s\n", tfgen::sensitivity_json(s).c_str());
-      continue;
-    }
     std::printf("%s: I = %d (degree in eps), J = %d (degree in kappa)\n", s.input.c_str(), s.I, s.J);
     for (std::size_t i = 0; i < s.j_range.size(); ++i)
       std::printf("  eps^%zu: kappa^%d .. kappa^%d\n", i + 1, s.j_range[i].first, s.j_range[i].second);

@@ -10,6 +10,7 @@
 #include "version.hpp"
 
 #include <fmt/format.h>
+#include <cln/integer_io.h>
 #include <ginac/ginac.h>
 #include <nlohmann/json.hpp>
 
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <map>
 #include <random>
+#include <sstream>
 #include <unordered_map>
 
 namespace tfgen {
@@ -318,6 +320,8 @@ Sensitivity analyze_sensitivity(const Spec& spec, const std::string& input, cons
 
   Sensitivity s;
   s.input = input;
+  s.k = opt.k;
+  s.sgn_b = opt.sgn_b;
   const BiPolyP& u = p.value.at(root);
   s.I = u.eps_degree();
   for (int i = 1; i <= s.I; ++i) {
@@ -335,9 +339,15 @@ Sensitivity analyze_sensitivity(const Spec& spec, const std::string& input, cons
   return s;
 }
 
-std::string sensitivity_json(const Sensitivity& s) {
+namespace {
+
+nlohmann::ordered_json to_json(const Sensitivity& s) {
   nlohmann::ordered_json j;
   j["input"] = s.input;
+  nlohmann::ordered_json k = nlohmann::ordered_json::array();
+  for (const cln::cl_RA& v : s.k) k.push_back(cln::double_approx(v));
+  j["k"] = k;
+  j["sgn_b"] = s.sgn_b;
   j["degrees"] = {{"eps", s.I}, {"kappa", s.J}};
   nlohmann::ordered_json ranges = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < s.j_range.size(); ++i)
@@ -351,10 +361,53 @@ std::string sensitivity_json(const Sensitivity& s) {
   }
   j["leading"] = {{"i", 1}, {"j", s.J}, {"terms", terms}};
   j["leading_text"] = s.leading_text;
+  return j;
+}
+
+// An exact decimal when the denominator is 2^a 5^b, else p/q.
+std::string rational_text(const cln::cl_RA& r) {
+  const cln::cl_I num = cln::numerator(r), den = cln::denominator(r);
+  const auto str = [](const cln::cl_I& v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  if (den == 1) return str(num);
+  cln::cl_I d = den;
+  int twos = 0, fives = 0;
+  while (cln::mod(d, 2) == 0) d = cln::exquo(d, 2), ++twos;
+  while (cln::mod(d, 5) == 0) d = cln::exquo(d, 5), ++fives;
+  if (d != 1) return str(num) + "/" + str(den);
+  const int digits = std::max(twos, fives);
+  cln::cl_I scale = 1;
+  for (int i = 0; i < digits; ++i) scale = scale * 10;
+  const cln::cl_I scaled = cln::exquo(num * scale, den);
+  std::string t = str(cln::abs(scaled));
+  if (static_cast<int>(t.size()) <= digits) t.insert(0, static_cast<std::size_t>(digits + 1) - t.size(), '0');
+  t.insert(t.size() - static_cast<std::size_t>(digits), ".");
+  return (cln::minusp(scaled) ? "-" : "") + t;
+}
+
+}  // namespace
+
+std::string sensitivity_json(const Sensitivity& s) { return to_json(s).dump(); }
+
+std::string sensitivity_json(const std::vector<Sensitivity>& all) {
+  nlohmann::ordered_json v = nlohmann::ordered_json::array();
+  for (const Sensitivity& s : all) v.push_back(to_json(s));
+  nlohmann::ordered_json j;
+  j["inputs"] = v;
   return j.dump();
 }
 
-SensitivityCode sensitivity_code(const Spec& spec, const std::string& input, const std::string& name) {
+std::string k_argument(const std::vector<cln::cl_RA>& k) {
+  std::string t;
+  for (std::size_t i = 0; i < k.size(); ++i) t += (i ? "," : "") + rational_text(k[i]);
+  return t;
+}
+
+SensitivityCode sensitivity_code(const Spec& spec, const std::string& input, const std::string& name,
+                                 const std::string& k_text) {
   auto d = design_for(spec);
   const Layout& L = d->layout;
   const Dag& g = *d->dag;
@@ -479,7 +532,7 @@ SensitivityCode sensitivity_code(const Spec& spec, const std::string& input, con
       {"rho", std::to_string(L.rho)},
       {"q", std::to_string(L.q)},
       {"known", known.empty() ? "none" : known},
-      {"command", canonical_command(spec) + " --sensitivity " + input},
+      {"command", canonical_command(spec) + " --sensitivity " + input + (k_text.empty() ? "" : " --k " + k_text)},
       {"guard", guard},
       {"I", std::to_string(c.I)},
       {"J", std::to_string(c.J)},

@@ -29,6 +29,8 @@ struct Monomial {
 
 struct Sensitivity {
   std::string input;                      // slot name, e.g. "eta[1]"
+  std::vector<cln::cl_RA> k;              // the filter gains k_1..k_n ν_{1,J} was derived for
+  int sgn_b = 1;                          // and sgn(b_m)
   int I = 0, J = 0;                       // degrees in ε and κ of u − ũ_x
   std::vector<std::pair<int, int>> j_range;  // for i = 1..I: [j_min, j_max] with ν_ij ≢ 0 (index i−1); {−1,−1} if none
   std::vector<Monomial> leading;          // ν_{1,J}, terms in a deterministic order
@@ -45,9 +47,17 @@ struct SensitivityOptions {
 // Throws SpecError for an unknown input or bad k.
 Sensitivity analyze_sensitivity(const Spec& spec, const std::string& input, const SensitivityOptions& opt);
 
-// {"degrees": {"eps": I, "kappa": J}, "j_range": [...], "leading": {"i": 1,
-// "j": J, "terms": [{"coeff": c, "powers": {"y": 1, ...}}, ...]}, ...}
+// {"input": x, "k": [k_1, ..., k_n], "sgn_b": ±1, "degrees": {"eps": I,
+// "kappa": J}, "j_range": [...], "leading": {"i": 1, "j": J, "terms":
+// [{"coeff": c, "powers": {"y": 1, ...}}, ...]}, "leading_text": ...}
 std::string sensitivity_json(const Sensitivity& s);
+// Several inputs (`--sensitivity all`): one document {"inputs": [<the
+// object above>, ...]}.
+std::string sensitivity_json(const std::vector<Sensitivity>& all);
+
+// k as a --k argument that parses back to the same rationals: "12,48,64",
+// "12.26,62.5,135", "1/3,2,5" (exact decimals where they terminate).
+std::string k_argument(const std::vector<cln::cl_RA>& k);
 
 // Flat C++ that evaluates every ν_ij (i = 1..I, j = 0..J) at a point, in
 // the controller's contract style: namespace NAME, N, M, RHO, Q, N_IN,
@@ -59,6 +69,10 @@ struct SensitivityCode {
   std::string header;  // file contents
   int I = 0, J = 0;
 };
-SensitivityCode sensitivity_code(const Spec& spec, const std::string& input, const std::string& name = "");
+// k_text: the filter gains as written after --k in the header's "Regenerate:"
+// line (the code does not depend on them, the JSON beside it does); empty:
+// no --k there.
+SensitivityCode sensitivity_code(const Spec& spec, const std::string& input, const std::string& name = "",
+                                 const std::string& k_text = "");
 
 }  // namespace tfgen

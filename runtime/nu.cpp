@@ -5,6 +5,7 @@
 #include "../codegen/sensitivity.hpp"
 
 #include <cln/dfloat.h>
+#include <fmt/format.h>
 #include <cln/real.h>
 
 #include <algorithm>
@@ -62,7 +63,10 @@ NuAnalysis analyze_nu(const tfgen::Spec& spec, const std::string& input, const E
     return a;
   }
   try {
-    const tfgen::SensitivityCode code = tfgen::sensitivity_code(spec, input);
+    // The banner's --k: the run's gains, shortest round-trip decimals.
+    std::string k_text;
+    for (int i = 0; i < k.size(); ++i) k_text += (i ? "," : "") + fmt::format("{}", k[i]);
+    const tfgen::SensitivityCode code = tfgen::sensitivity_code(spec, input, "", k_text);
     if (code.header.empty()) throw std::runtime_error("sensitivity_code returned an empty header");
     if (code.I != a.I || code.J != a.J)
       throw std::runtime_error("sensitivity_code has degrees (" + std::to_string(code.I) + ", " + std::to_string(code.J) +

@@ -130,7 +130,10 @@ void maxima_section(std::string& md, const json& r, const thesis::MaxD* table, c
     md += "| " + x + " |";
     for (const auto& run : runs) {
       const double v = run["max_D"][x];
-      md += " " + (v > r["criteria"]["unsafe_D"].get<double>() ? "**" + sci(v) + "**" : sci(v)) + " |";
+      md += " " + (v > r["criteria"]["unsafe_D"].get<double>()     ? "**" + sci(v) + "**"
+                   : v > r["criteria"]["marginal_D"].get<double>() ? "*" + sci(v) + "*"
+                                                                   : sci(v)) +
+            " |";
     }
     if (table)
       for (const thesis::MaxD* t = table; t != table + 11; ++t)
@@ -140,7 +143,8 @@ void maxima_section(std::string& md, const json& r, const thesis::MaxD* table, c
   md += fmt::format("| max_t \\|u\\| |");
   for (const auto& run : runs) md += " " + fmt::format("{:.4g}", run["max_abs_u"].get<double>()) + " |";
   if (table) md += " | |";
-  md += fmt::format("\n\nBold: above {} (unsafe inputs, see the summary).", g(r["criteria"]["unsafe_D"]));
+  md += fmt::format("\n\nBold: above {} (unsafe inputs); italic: above {} (marginal; see the summary).",
+                    g(r["criteria"]["unsafe_D"]), g(r["criteria"]["marginal_D"]));
   if (table)
     md += fmt::format(" The thesis's columns are its {} for the same plant and ε; its filter gains are not stated, "
                       "ours are k = ({}).", which, numbers(r["k"]));
@@ -173,14 +177,112 @@ void fp_section(std::string& md, const json& r) {
       "the generated code really makes. The first-order ε-model of Section 5.3 gives, if every input carried a "
       "relative error of 2^-53: pred(t) = Σ_x Dx(t) |x(t)| 2^-53 / ε, and its worst single input "
       "criterion = max_x max_t Dx · max_t |x| · 2^-53 / ε (an estimate, not a bound).\n\n"
-      "| run | measured max_t err | predicted max_t pred | criterion | safe (criterion < {}) |\n|---|---|---|---|---|\n",
+      "| run | measured max_t err | predicted max_t pred | criterion | rounding safe (criterion and measured < {}) |\n|---|---|---|---|---|\n",
       r["fp_stride"] == 1 ? std::string("") : fmt::format("{}th ", r["fp_stride"].get<int>()), g(c["safe_error"]));
   for (const auto& run : r["runs"]) {
     const json& f = run["fp_error"];
     md += fmt::format("| {} | {} | {} | {} | {} |\n", kappa_label(run), f.is_null() ? "n/a" : sci(f["measured"]),
-                      f.is_null() ? "n/a" : sci(f["predicted"]), sci(run["rounding_criterion"]), run["safe"].get<bool>() ? "yes" : "no");
+                      f.is_null() ? "n/a" : sci(f["predicted"]), sci(run["rounding_criterion"]), run["rounding_safe"].get<bool>() ? "yes" : "no");
   }
   md += "\n";
+}
+
+// "8.57 % of max|u|" or "65 times max|u|".
+std::string share_of_u(double D) {
+  return D < 1 ? fmt::format("{:.3g} % of max|u|", 100 * D) : fmt::format("{:.3g} times max|u|", D);
+}
+
+// The input with the largest max_t Dx of a run.
+std::pair<std::string, double> most_sensitive(const json& run) {
+  std::string top;
+  double best = -1;
+  for (const auto& [x, v] : run["max_D"].items())
+    if (v.get<double>() > best) best = v, top = x;
+  return {top, best};
+}
+
+std::vector<std::string> strings(const json& a) {
+  std::vector<std::string> v;
+  for (const auto& x : a) v.push_back(x);
+  return v;
+}
+
+// The plain-language paragraph, from the numbers of the runs.
+std::string plain_words(const json& r) {
+  const json& runs = r["runs"];
+  const json& c = r["criteria"];
+  std::string p = "In plain words: ";
+  // Which input amplifies error most, and how much.
+  std::vector<std::string> tops, effects;
+  for (const auto& run : runs) {
+    const auto [x, D] = most_sensitive(run);
+    if (std::find(tops.begin(), tops.end(), x) == tops.end()) tops.push_back(x);
+    effects.push_back(fmt::format("{} at {}", share_of_u(D), kappa_label(run)));
+  }
+  p += fmt::format("{} amplifies numerical error the most{}: an error of ε = {} in it alone moves u by {}. ",
+                   tops.size() == 1 ? tops[0] : join(tops, " or "), runs.size() > 1 && tops.size() == 1 ? " in every run" : "",
+                   g(r["eps"]), join(effects, ", "));
+  // Which inputs pass the per-input limit.
+  std::vector<std::string> per;
+  for (const auto& run : runs) {
+    const auto bad = strings(run["unsafe_inputs"]);
+    per.push_back(bad.empty() ? fmt::format("none at {}", kappa_label(run))
+                              : fmt::format("{} at {} ({})", bad.size(), kappa_label(run), join(bad)));
+  }
+  p += fmt::format("Inputs whose error of ε moves u by more than {} % of max|u|: {}. ", c["unsafe_D"].get<double>() * 100,
+                   join(per, "; "));
+  std::vector<std::string> marg;
+  for (const auto& run : runs) {
+    const auto m = strings(run["marginal_inputs"]);
+    if (!m.empty()) marg.push_back(fmt::format("{} ({})", kappa_label(run), join(m)));
+  }
+  if (!marg.empty())
+    p += fmt::format("Marginal (between {} % and {} %): {}. ", c["marginal_D"].get<double>() * 100,
+                     c["unsafe_D"].get<double>() * 100, join(marg, "; "));
+  // Rounding inside the double-precision law.
+  double meas = -1, pred = 0;
+  std::vector<std::string> rounding_bad;
+  for (const auto& run : runs) {
+    if (!run["fp_error"].is_null())
+      meas = std::max(meas, run["fp_error"]["measured"].get<double>()), pred = std::max(pred, run["fp_error"]["predicted"].get<double>());
+    if (!run["rounding_safe"].get<bool>()) rounding_bad.push_back(kappa_label(run));
+  }
+  if (meas >= 0)
+    p += fmt::format("Rounding inside the double-precision law is {}: its measured error is at most {} of max|u| "
+                     "(the ε-model predicts {}), {}. ",
+                     rounding_bad.empty() ? "not the problem" : "a problem", sci(meas), sci(pred),
+                     rounding_bad.empty() ? fmt::format("below the {} limit at every κ tried", g(c["safe_error"]))
+                                          : fmt::format("at or above the {} limit at {}", g(c["safe_error"]), join(rounding_bad)));
+  else
+    p += fmt::format("The rounding error was not measured; the ε-model's criterion is {} at {}. ",
+                     rounding_bad.empty() ? "below " + g(c["safe_error"]) : "at or above " + g(c["safe_error"]),
+                     rounding_bad.empty() ? "every κ" : join(rounding_bad));
+  // The verdict.
+  std::vector<std::string> safe, unsafe;
+  for (const auto& run : runs) {
+    if (run["safe"].get<bool>()) {
+      safe.push_back(kappa_label(run) + (run["verdict"] == "marginal" ? " (marginal)" : ""));
+      continue;
+    }
+    std::vector<std::string> why;
+    if (!run["unsafe_inputs"].empty()) {
+      const auto [x, D] = most_sensitive(run);
+      why.push_back(fmt::format("{} input(s) past the limit, {} at {:.3g} times it", run["unsafe_inputs"].size(), x,
+                                D / c["unsafe_D"].get<double>()));
+    }
+    if (!run["rounding_safe"].get<bool>()) why.push_back("rounding");
+    if (run.value("status", std::string("ok")) != "ok") why.push_back("the run diverged");
+    unsafe.push_back(fmt::format("{} ({})", kappa_label(run), join(why, ", ")));
+  }
+  p += fmt::format("Safe (no input past the limit and rounding below {}): {}", g(c["safe_error"]),
+                   safe.empty() ? std::string(runs.size() > 1 ? "none of the κ tried" : "no") : join(safe));
+  if (!unsafe.empty()) p += fmt::format("; not safe: {}", join(unsafe, "; "));
+  p += ".";
+  if (!unsafe.empty() && rounding_bad.empty() && meas >= 0)
+    p += fmt::format(" The law itself can be evaluated in double precision at every κ tried; what must be accurate "
+                     "are its inputs, {} above all.",
+                     tops[0]);
+  return p + "\n\n";
 }
 
 void summary_section(std::string& md, const json& r) {
@@ -189,21 +291,20 @@ void summary_section(std::string& md, const json& r) {
   md += fmt::format(
       "## Summary\n\n"
       "Criteria. An input is *unsafe* at a κ when max_t Dx > {0} at ε = {1}: an error of ε in that input alone "
-      "moves u by more than {2} % of max|u|. A κ is *safe* when the ε-model's error at machine precision, "
-      "max_x max_t Dx · max_t |x| · 2^-53 / ε, stays below {3} of max|u|.\n\n",
-      g(c["unsafe_D"]), g(r["eps"]), c["unsafe_D"].get<double>() * 100, g(c["safe_error"]));
-  std::vector<std::string> safe, unsafe;
+      "moves u by more than {2} % of max|u| (visibly corrupted), and *marginal* above {4} ({5} %). The rounding is "
+      "*safe* when the ε-model's error at machine precision, max_x max_t Dx · max_t |x| · 2^-53 / ε, and the measured "
+      "rounding error stay below {3} of max|u|. A κ is *not safe* with an unsafe input, unsafe rounding or a "
+      "diverged run, *marginal* with a marginal input, else *safe*.\n\n",
+      g(c["unsafe_D"]), g(r["eps"]), c["unsafe_D"].get<double>() * 100, g(c["safe_error"]), g(c["marginal_D"]),
+      c["marginal_D"].get<double>() * 100);
   for (const auto& run : runs) {
-    std::vector<std::string> bad;
-    for (const auto& x : run["unsafe_inputs"]) bad.push_back(x);
-    std::string top;
-    double best = -1;
-    for (const auto& [x, v] : run["max_D"].items())
-      if (v.get<double>() > best) best = v, top = x;
-    md += fmt::format("- {}: {}; the most sensitive input is {} (max Dx = {}){}.\n", kappa_label(run),
+    const std::vector<std::string> bad = strings(run["unsafe_inputs"]);
+    const auto [top, best] = most_sensitive(run);
+    md += fmt::format("- {}: {}: {}; the most sensitive input is {} (max Dx = {}); rounding {}{}.\n", kappa_label(run),
+                      run["verdict"].get<std::string>(),
                       bad.empty() ? "no input is unsafe" : "unsafe inputs: " + join(bad), top, sci(best),
+                      run["rounding_safe"].get<bool>() ? "safe" : "not safe",
                       run["status"] == "ok" ? "" : " — the run diverged, maxima up to t = " + g(run["t_stop"]));
-    (run["safe"].get<bool>() ? safe : unsafe).push_back(g(run["kappa"]));
   }
   if (runs.size() >= 2 && runs.front()["kappa"].is_number() && runs.back()["kappa"].is_number()) {
     const json &a = runs.front(), &b = runs.back();
@@ -216,8 +317,6 @@ void summary_section(std::string& md, const json& r) {
                         std::pow(b["kappa"].get<double>() / a["kappa"].get<double>(), r["sensitivity"]["J"].get<int>()));
     md += ".\n";
   }
-  md += fmt::format("- Safe κ by the machine-precision criterion: {}; not safe: {}.\n", safe.empty() ? "none" : join(safe),
-                    unsafe.empty() ? "none" : join(unsafe));
   double meas = 0, pred = 0;
   std::string at;
   std::vector<std::string> over;  // κ where the measured error or Σ-model pass the threshold
@@ -237,7 +336,7 @@ void summary_section(std::string& md, const json& r) {
   if (!over.empty())
     md += fmt::format("- Close to the limit: the measured error or the summed ε-model pred(t) reach {} at {}.\n", g(c["safe_error"]),
                       join(over));
-  md += "\n";
+  md += "\n" + plain_words(r);
 }
 
 // Figures against κ from DIR/kappa_sweep.csv.
@@ -325,6 +424,15 @@ std::string render_markdown(const json& r) {
 
 void write_report(const std::string& dir_name, json r, bool plots) {
   const fs::path dir(dir_name);
+  // A diverged run is not safe, whatever its maxima up to the divergence.
+  for (auto& run : r["runs"])
+    if (run.value("status", std::string("ok")) != "ok") {
+      run["not_safe_because"].push_back("the run diverged");
+      run["safe"] = false;
+      run["verdict"] = "not safe";
+    }
+  r["criteria"]["safe"] = "no input with max_t Dx > unsafe_D, rounding criterion and measured rounding error < safe_error, "
+                          "and the run finished; verdict 'marginal' when safe with an input above marginal_D";
   r["figures"] = json::array();
   std::size_t with_kappa = 0;
   for (const auto& run : r["runs"]) with_kappa += run["kappa"].is_number();

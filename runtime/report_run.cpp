@@ -136,13 +136,15 @@ json SensitivityCase::finish(const std::string& dir_name, const std::string& tit
   r["max_D"] = by_slot(slots, maxD);
   r["t_max_D"] = by_slot(slots, rec_.t_max_D());
   r["max_abs_x"] = by_slot(slots, max_x);
-  json unsafe = json::array();
+  json unsafe = json::array(), marginal = json::array();
   double crit = 0;  // the safety criterion: max_x max_t Dx · max_t |x| · 2^-53 / ε
   for (std::size_t i = 0; i < slots.size(); ++i) {
     if (maxD[i] > setup_.unsafe_D) unsafe.push_back(slots[i]);
+    else if (maxD[i] > setup_.marginal_D) marginal.push_back(slots[i]);
     crit = std::max(crit, maxD[i] * max_x[i] * ur / setup_.eps);
   }
   r["unsafe_inputs"] = unsafe;
+  r["marginal_inputs"] = marginal;
 
   std::vector<std::pair<std::string, std::vector<double>>> extra;
   r["nu_1_J"] = nullptr;
@@ -199,8 +201,20 @@ json SensitivityCase::finish(const std::string& dir_name, const std::string& tit
     r["fp_error"] = {{"measured", meas}, {"t_measured", t_meas}, {"predicted", pred}, {"criterion", crit},
                      {"samples", fp_k_.size()}, {"digits", setup_.exact->digits()}};
   }
+  // The verdict: one per κ, from both criteria (report.hpp). The rounding
+  // criterion is the ε-model's estimate; where the real rounding error was
+  // measured, it must stay below the threshold too.
   r["rounding_criterion"] = crit;
-  r["safe"] = crit < setup_.safe_error;
+  const double measured = setup_.exact ? r["fp_error"]["measured"].get<double>() : 0.0;
+  const bool rounding_safe = crit < setup_.safe_error && measured < setup_.safe_error;
+  r["rounding_safe"] = rounding_safe;
+  json why = json::array();
+  if (!unsafe.empty())
+    why.push_back(fmt::format("{} input(s) with max_t Dx > {}", unsafe.size(), setup_.unsafe_D));
+  if (!rounding_safe) why.push_back(fmt::format("rounding error at machine precision >= {}", setup_.safe_error));
+  r["not_safe_because"] = why;
+  r["safe"] = why.empty();
+  r["verdict"] = !why.empty() ? "not safe" : !marginal.empty() ? "marginal" : "safe";
 
   std::vector<std::string> figs;
   if (plots && N >= 2) {

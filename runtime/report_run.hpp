@@ -22,8 +22,18 @@ namespace tfgen::rt {
 // What every run of one report shares.
 struct ReportSetup {
   double eps = 1e-7;
-  double unsafe_D = 1e-2;     // an input is "unsafe" when max_t Dx exceeds this
-  double safe_error = 1e-6;   // κ is "safe" when the predicted rounding error stays below this
+  // The verdict per κ (report.json "runs"): an input is "unsafe" when max_t Dx
+  // exceeds unsafe_D (an error of ε in it alone moves u by more than 10 % of
+  // max|u|: visibly corrupted, "unsafe_inputs") and "marginal" above
+  // marginal_D (1 %, "marginal_inputs"); the rounding is safe when the
+  // ε-model's criterion max_x max_t Dx · max_t |x| · 2^-53 / ε and the
+  // measured rounding error stay below safe_error ("rounding_safe"). The
+  // "verdict" is "not safe" with an unsafe input, unsafe rounding or a
+  // diverged run ("not_safe_because" says which), else "marginal" with a
+  // marginal input, else "safe"; "safe" is verdict != "not safe".
+  double marginal_D = 1e-2;
+  double unsafe_D = 1e-1;
+  double safe_error = 1e-6;
   std::size_t fp_stride = 1;  // CLN evaluation at every fp_stride-th sample
   const NuAnalysis* nu = nullptr;           // may be unavailable
   const HighPrecisionLaw* exact = nullptr;  // null: no floating-point measurement

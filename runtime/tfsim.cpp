@@ -374,7 +374,7 @@ int run(const Args& a) {
     r["integrator"] = {{"method", a.integrator}, {"dt", a.dt}, {"rtol", a.rtol}, {"atol", a.atol}, {"t_end", a.t_end},
                        {"sample", a.sample}};
     r["inputs"] = slots;
-    r["criteria"] = {{"unsafe_D", setup.unsafe_D}, {"safe_error", setup.safe_error}, {"unit_roundoff", std::ldexp(1.0, -53)}};
+    r["criteria"] = {{"unsafe_D", setup.unsafe_D}, {"marginal_D", setup.marginal_D}, {"safe_error", setup.safe_error}, {"unit_roundoff", std::ldexp(1.0, -53)}};
     r["fp_stride"] = setup.fp_stride;
     r["fp_digits"] = exact->digits();
     r["sensitivity"] = nu.to_json();

@@ -81,6 +81,8 @@ meas2=$(q thesis_stable '.runs[1].fp_error.measured')
 meas3=$(q sweep '.runs[-1].fp_error.measured')
 ratio_lo=$(q sweep '[.runs[] | .fp_error.predicted / .fp_error.measured] | min')
 ratio_hi=$(q sweep '[.runs[] | .fp_error.predicted / .fp_error.measured] | max')
+ratio_all=$(jq -s -r '[.[].runs[] | .fp_error.predicted / .fp_error.measured] | "\(min) \(max) \(length)"' "$out"/*/report.json)
+read -r ratio_all_lo ratio_all_hi ratio_all_n <<<"$ratio_all"
 margin=$(q sweep '1e-6 / ([.runs[] | .fp_error.measured] | max)')
 crit_below=$(q sweep '[.runs[] | select(.fp_error.criterion < .fp_error.measured) | .kappa | tostring] | join(", ")')
 grow=$(awk -v a="$t05" -v b="$t2" 'BEGIN { printf "%.0f", b / a }')
@@ -97,8 +99,12 @@ d_hi=$(q sweep '[.runs[] | select(.kappa <= 1) | .max_D["eta[1]"]] | max * 100')
 d_15=$(q sweep '[.runs[] | select(.kappa >= 1.5) | .max_D["eta[1]"]] | min')
 d_3=$(q sweep '[.runs[] | select(.kappa >= 1.5) | .max_D["eta[1]"]] | max')
 clean=$(q sweep '[.runs[] | select(.unsafe_inputs | length == 0) | .kappa | tostring] | join(", ")')
+marginal_sweep=$(q sweep '[.runs[] | select(.verdict == "marginal") | .kappa | tostring] | join(", ")')
+unsafe_sweep=$(q sweep '[.runs[] | select(.verdict == "not safe") | .kappa | tostring] | join(", ")')
 fp_max=$(q sweep '[.runs[] | .fp_error.measured, .fp_error.predicted] | max')
-fp_safe=$(q sweep '[.runs[] | .safe] | all')
+fp_safe=$(q sweep '[.runs[] | .rounding_safe] | all')
+safe_sweep=$(q sweep '[.runs[] | select(.safe) | .kappa | tostring] | join(", ")')
+safe331=$(q k331 '[.runs[] | select(.safe) | .kappa | tostring] | join(", ")')
 
 {
   cat <<EOF
@@ -126,7 +132,8 @@ command uses tfsim's default K(s) = (s + 4)³, k = (12, 48, 64):
   (the reference y_r^{(j)} is exact). Code: \`runtime/sensitivity.{hpp,cpp}\`.
 - **Degrees and ν_{1,J}** (5.20), (5.21): from \`codegen/sensitivity.hpp\`
   (degrees from the DAG evaluated as bivariate polynomials in (ε, κ);
-  ν_{1,J} = −[κ^J] ∂u/∂x in closed form), and the generated code of all
+  ν_{1,J} = −[κ^J] ∂u/∂x in closed form; \`tfgen --sensitivity X --format json\`
+  prints them, docs/generator.md#sensitivity), and the generated code of all
   ν_ij, compiled like a controller and evaluated along the run (Figure 5.3).
   (5.20) with those ν_ij reproduces the measured u − ũ_η1 to
   $(sci "$check") relative in every run below: the symbolic and the numerical
@@ -139,8 +146,12 @@ command uses tfsim's default K(s) = (s + 4)³, k = (12, 48, 64):
 - **report.json**: \`"runs"\`, one object per κ with \`"kappa"\`, \`"plant"\`
   (the coefficients, e.g. {"b0": 1, "a2": 1, "a1": 5}), \`"k"\`, \`"eps"\`,
   \`"max_abs_u"\`, \`"max_D"\` (slot name → max_t Dx), and \`t_max_D\`,
-  \`max_abs_x\`, \`unsafe_inputs\`, \`nu_1_J\`, \`model_check\`, \`fp_error\`
-  (\`measured\`, \`predicted\`, \`criterion\`), \`safe\`; at the top the setting,
+  \`max_abs_x\`, \`unsafe_inputs\` (max Dx > 0.1), \`marginal_inputs\`
+  (0.01 < max Dx ≤ 0.1), \`nu_1_J\`, \`model_check\`, \`fp_error\`
+  (\`measured\`, \`predicted\`, \`criterion\`), \`rounding_criterion\`,
+  \`rounding_safe\`, \`not_safe_because\`, the \`verdict\` ("safe",
+  "marginal" or "not safe") and \`safe\` (no unsafe input, rounding safe,
+  the run finished; a marginal κ is safe); at the top the setting,
   the criteria and \`"sensitivity"\` (degrees, ν_{1,J}). Per run:
   \`sensitivity.csv\` (t, u, D[<slot>]..., nu_1_J, D_model), \`fp_error.csv\`
   (t, u, u_exact, err, pred) and the figures.
@@ -154,7 +165,9 @@ three digits printed (−8.08e7 against −8.07e7 for (y − y_r)η₂) except t
 sign of the (y − y_r)η₁ term: +8.24e8 here, −8.24e8 in (5.21). We take it
 for a misprint in the thesis (the other eight fit). The coefficients depend
 on k: with (s + 4)³ the constant is 9.83e5, with (s + 1)³ it is 3.84e3
-(runs/sensitivity/*/report.md).
+(the ν_{1,12} section of each run's report.md: \`scripts/sensitivity_report.sh\`
+writes the runs to runs/sensitivity/, which is not checked in; or one run,
+e.g. \`tfsim ... --k 3,3,1 --report sensitivity --out DIR\`, then DIR/report.md).
 
 ## Table 5.1: the stable plant (a1 = 5), the thesis's k
 
@@ -235,7 +248,8 @@ Along the κ = 2 run (stable plant):
 
 The generated double-precision eval is accurate: at κ = 2 its real error is
 $(sci "$meas2") of max|u| ($(sci "$meas3") at κ = 3). The ε-model over-predicts it by a
-factor of $(printf '%.1f' "$ratio_lo") to $(printf '%.1f' "$ratio_hi") over the sweep, but it follows its growth with κ over four
+factor of $(printf '%.1f' "$ratio_lo") to $(printf '%.1f' "$ratio_hi") over the sweep ($(printf '%.1f' "$ratio_all_lo") to $(printf '%.1f' "$ratio_all_hi") over all $ratio_all_n runs of
+this page; \`tests/runtime_sensitivity_test.cpp\` asks for 1 to 20), but it follows its growth with κ over four
 decades, so it is a usable, somewhat pessimistic estimate. The single-input
 criterion of the safety rule is not a bound: ${crit_below:+it lies below the measured error at κ = $crit_below, and }it
 can only be trusted with a margin (the threshold 1e-6 is $(printf '%.0f' "$margin")x above the worst
@@ -247,19 +261,26 @@ integration, Section 5.3), not for rounding.
 
 EOF
   section "$out/sweep/report.md" "Summary" | tail -n +2
-  section "$out/thesis_unstable/report.md" "Summary" | tail -n +4 | sed 's/^- /- (a1 = −1) /'
+  echo "The unstable plant (a1 = −1), the thesis's k:"
+  echo
+  section "$out/thesis_unstable/report.md" "Summary" | grep '^- ' | sed 's/^- /- (a1 = −1) /'
+  echo
   cat <<EOF
-In plain words: in every run, η₁ is the input to protect, then η₂ and η₃.
+The paragraph above is the one \`tfsim --report sensitivity\` writes into
+every report.md. Across all the runs of this page: η₁ is the input to protect, then η₂ and η₃.
 An error of ε = 1e-7 in η₁ alone (the size of an integration error in the
 K-filters, the thesis's motivation) moves u by $(printf '%.1f' "$d_lo")–$(printf '%.1f' "$d_hi") % of max|u| for
-κ ≤ 1 and by $(printf '%.3g' "$d_15") to $(printf '%.3g' "$d_3") times max|u| for 1.5 ≤ κ ≤ 3. By the 1 % criterion,
-κ values free of unsafe inputs: ${clean:-none of those tried}. Even κ = 0.5, which the thesis
-calls harmless, has Dη₁ = $(sci "$t05") (thesis: 5.96e-2); what its conclusion gets
-right is the scale: below κ = 1 the damage stays at a few percent of
-max|u|, above it grows like a high power of κ. Rounding in the
+κ ≤ 1 and by $(printf '%.3g' "$d_15") to $(printf '%.3g' "$d_3") times max|u| for 1.5 ≤ κ ≤ 3. The report's
+verdict (an input is unsafe above 10 % of max|u|, marginal above 1 %; rounding
+below 1e-6) with the thesis's k: safe, or marginal, for κ = ${safe_sweep:-none of those tried}
+(marginal: ${marginal_sweep:-none}); not safe for κ = ${unsafe_sweep:-none}; with
+k = (3, 3, 1) safe for κ = ${safe331:-none}. κ = 0.5, which the thesis calls
+harmless, is marginal: Dη₁ = $(sci "$t05") (thesis: 5.96e-2), a few percent of
+max|u|, which the eye does not see in Figure 5.1; above κ = 1 the damage
+grows like a high power of κ. Rounding in the
 double-precision law is a different and much smaller matter: up to κ = 3 the
-measured error and the ε-model stay below $(sci "$fp_max") of max|u| (every κ safe by
-the criterion: $fp_safe), so the law itself can be evaluated in double
+measured error and the ε-model stay below $(sci "$fp_max") of max|u| (rounding safe at
+every κ: $fp_safe), so the law itself can be evaluated in double
 precision at every κ tried; what must be accurate at κ > 1 are its inputs,
 η above all.
 
@@ -270,8 +291,8 @@ precision at every κ tried; what must be accurate at κ > 1 are its inputs,
 - Tables 5.1/5.2: within $w51 % / $w52 % with that k; with other gains the
   numbers change by orders of magnitude, and the thesis does not say its k.
 - "For κ = 0.5 the propagated errors are not significant": by its own
-  Table 5.1, a constant 1e-7 error in η₁ moves u by 6 % of max|u|; by a
-  1 % criterion η₁ is unsafe at every κ tried.
+  Table 5.1, a constant 1e-7 error in η₁ moves u by 6 % of max|u|: not
+  visible, but not negligible either (our verdict: marginal).
 - "Only ν_{1,12} ε κ^12 matters": true at κ = 2, not at κ = 0.5 (above).
 - "The control signal is corrupted by noise arising from the computational
   process": not by rounding in the law, which stays at $(sci "$meas2") of max|u|

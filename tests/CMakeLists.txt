@@ -103,6 +103,8 @@ add_executable(tfgen_tests
 add_dependencies(tfgen_tests test_headers)
 target_include_directories(tfgen_tests PRIVATE ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tfgen_tests PRIVATE tfgen_codegen Catch2::Catch2)
+# sensitivity_test runs the tfgen binary (--format json).
+target_compile_definitions(tfgen_tests PRIVATE TFGEN_TFGEN="$<TARGET_FILE:tfgen>")
 # The generated code is compiled with the optimiser off: it is large and the
 # test checks numbers, not speed.
 set_source_files_properties(eval_test.cpp sensitivity_test.cpp robust_test.cpp PROPERTIES COMPILE_OPTIONS "-O1")
@@ -135,12 +137,15 @@ add_executable(tfgen_runtime_tests main_test.cpp runtime_compile_test.cpp runtim
 # runtime_sensitivity_test runs the tfsim binary (--report sensitivity).
 add_dependencies(tfgen_runtime_tests test_headers tfsim)
 target_include_directories(tfgen_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/generated ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tfgen_runtime_tests PRIVATE tfgen_runtime Catch2::Catch2)
+# ... and the tfgen binary (the closed form of nu_{1,J}); HighPrecisionLaw is in tfgen_report.
+add_dependencies(tfgen_runtime_tests tfgen)
+target_link_libraries(tfgen_runtime_tests PRIVATE tfgen_runtime tfgen_report Catch2::Catch2)
 target_compile_definitions(tfgen_runtime_tests PRIVATE
   TFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TFGEN_GROUND_MOTIONS="${TFGEN_GROUND_MOTIONS}"
   TFGEN_TEST_CXX_WRAPPER="${CMAKE_CURRENT_SOURCE_DIR}/fake_cxx.sh"
   TFGEN_TFSIM="$<TARGET_FILE:tfsim>"
+  TFGEN_TFGEN="$<TARGET_FILE:tfgen>"
   TFGEN_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/tfsim_cache")
 add_test(NAME runtime COMMAND tfgen_runtime_tests)
 add_test(NAME tfsim_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tfsim_cli.sh $<TARGET_FILE:tfsim> ${CMAKE_CURRENT_SOURCE_DIR}/fake_cxx.sh)

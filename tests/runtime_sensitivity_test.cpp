@@ -1,15 +1,25 @@
 // The sensitivity report (thesis Section 5.3, issue 4): Dx(t) of
 // `tfsim --report sensitivity` recomputed from trajectory.csv by a separate
-// path, the contract of report.json, and the ordering of Tables 5.1/5.2.
+// path, the contract of report.json, the verdict per κ and the summary of
+// report.md, the high-precision law against exact rational arithmetic,
+// ν_{1,J}(t) against the closed form of `tfgen --format json`, and the
+// ordering of Tables 5.1/5.2.
 #include "case_n3_m0_a0.hpp"
+#include "case_n4_m2.hpp"
 
 #include "closed_loop.hpp"
+#include "design.hpp"
+#include "evaluate.hpp"
+#include "fp_error.hpp"
 #include "options.hpp"
 #include "sensitivity.hpp"
 #include "simulate.hpp"
 #include "thesis_ch5.hpp"
 
 #include <catch2/catch.hpp>
+#include <cln/dfloat.h>
+#include <cln/rational.h>
+#include <cln/real.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -19,6 +29,8 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <random>
+#include <set>
 #include <tuple>
 #include <sstream>
 #include <stdexcept>
@@ -86,6 +98,29 @@ fs::path run_report() {
     return dir;
   }()};
   return out.path;
+}
+
+// `tfsim --report sensitivity` with K(s) = (s + 1)^3, k = (3, 3, 1), at
+// κ = 0.5 only: no input passes the 1 % limit (docs/sensitivity.md), the
+// one safe κ of the docs' runs.
+fs::path run_report_k331() {
+  static const TempDir out{[] {
+    const fs::path dir = fs::temp_directory_path() / ("tfgen_sensitivity_test_k331_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    const std::string cmd = std::string("'") + TFGEN_TFSIM +
+                            "' --n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --k 3,3,1 --gains kappa=0.5 --t-end 4"
+                            " --report sensitivity --eps 1e-7 --no-plots --quiet --cache '" TFGEN_TEST_CACHE "' --out '" +
+                            dir.string() + "'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("failed: " + cmd);
+    return dir;
+  }()};
+  return out.path;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream f(path);
+  REQUIRE(f);
+  return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
 // The parameter vector of case_n3_m0_a0 from a run's summary.json.
@@ -241,5 +276,227 @@ TEST_CASE("with the thesis's filter gains k = (12.26, 62.5, 135), Tables 5.1 and
         CHECK(std::fabs(ours / theirs - 1) < 0.05);
       }
     }
+  }
+}
+
+TEST_CASE("sensitivity report: one verdict per kappa from both criteria", "[runtime][sensitivity][verdict]") {
+  const json r = read_json(run_report() / "report.json");
+  const double unsafe_D = r["criteria"]["unsafe_D"], marginal_D = r["criteria"]["marginal_D"],
+               safe_error = r["criteria"]["safe_error"];
+  CHECK(unsafe_D == 1e-1);
+  CHECK(marginal_D == 1e-2);
+  CHECK(safe_error == 1e-6);
+  REQUIRE(r["runs"].size() == 2);
+  for (const auto& run : r["runs"]) {
+    INFO("kappa " << run["kappa"]);
+    // The separate criteria, recomputed from the run's own numbers.
+    std::set<std::string> over, between, listed, listed_marginal;
+    for (const auto& [x, v] : run["max_D"].items()) {
+      if (v.get<double>() > unsafe_D) over.insert(x);
+      else if (v.get<double>() > marginal_D) between.insert(x);
+    }
+    for (const auto& x : run["unsafe_inputs"]) listed.insert(x.get<std::string>());
+    for (const auto& x : run["marginal_inputs"]) listed_marginal.insert(x.get<std::string>());
+    CHECK(listed == over);
+    CHECK(listed_marginal == between);
+    const bool rounding = run["rounding_criterion"].get<double>() < safe_error &&
+                          run["fp_error"]["measured"].get<double>() < safe_error;
+    CHECK(run["rounding_safe"] == rounding);
+    // The one verdict combines them.
+    const bool safe = over.empty() && rounding && run["status"] == "ok";
+    CHECK(run["safe"] == safe);
+    CHECK(run["not_safe_because"].empty() == safe);
+    CHECK(run["verdict"] == (!safe ? "not safe" : between.empty() ? "safe" : "marginal"));
+  }
+  // κ = 2 on the thesis's plant: rounding is fine, but an error of ε in
+  // η_1, η_2, η_3 moves u by more than 10 % of max|u| (Dη_1 = 65): not safe.
+  const json& k2 = r["runs"][1];
+  REQUIRE(k2["kappa"] == 2.0);
+  CHECK(k2["safe"] == false);
+  CHECK(k2["verdict"] == "not safe");
+  CHECK(k2["rounding_safe"] == true);
+  CHECK(k2["unsafe_inputs"] == json{"eta[1]", "eta[2]", "eta[3]"});
+  CHECK(k2["marginal_inputs"] == json{"y", "lambda[1]", "lambda[2]"});
+  // κ = 0.5: no input past 10 %, but η_1 (Dη_1 = 0.086) and η_2 (0.014)
+  // past 1 %: marginal, which the thesis calls harmless.
+  const json& k05 = r["runs"][0];
+  REQUIRE(k05["kappa"] == 0.5);
+  CHECK(k05["rounding_safe"] == true);
+  CHECK(k05["unsafe_inputs"].empty());
+  CHECK(k05["marginal_inputs"] == json{"eta[1]", "eta[2]"});
+  CHECK(k05["safe"] == true);
+  CHECK(k05["verdict"] == "marginal");
+
+  // With k = (3, 3, 1), κ = 0.5 has no input past 1 % (max Dx 1.6e-5): safe.
+  const json r331 = read_json(run_report_k331() / "report.json");
+  REQUIRE(r331["runs"].size() == 1);
+  const json& s = r331["runs"][0];
+  CHECK(s["kappa"] == 0.5);
+  CHECK(s["unsafe_inputs"].empty());
+  CHECK(s["marginal_inputs"].empty());
+  CHECK(s["rounding_safe"] == true);
+  CHECK(s["safe"] == true);
+  CHECK(s["verdict"] == "safe");
+  CHECK(s["not_safe_because"].empty());
+}
+
+TEST_CASE("sensitivity report: report.md states the verdict and a plain-language summary", "[runtime][sensitivity][verdict]") {
+  const std::string md = read_text(run_report() / "report.md");
+  const auto contains = [&](const std::string& text) {
+    INFO("report.md lacks: " << text);
+    CHECK(md.find(text) != std::string::npos);
+  };
+  contains("## Summary");
+  contains("- κ = 0.5: marginal: no input is unsafe;");
+  contains("- κ = 2: not safe: unsafe inputs: eta[1], eta[2], eta[3];");
+  // The paragraph, generated from the numbers.
+  const std::size_t at = md.find("In plain words: ");
+  REQUIRE(at != std::string::npos);
+  const std::string para = md.substr(at, md.find("\n\n", at) - at);
+  INFO(para);
+  CHECK(para.find("eta[1] amplifies numerical error the most in every run") != std::string::npos);
+  CHECK(para.find("none at κ = 0.5; 3 at κ = 2 (eta[1], eta[2], eta[3])") != std::string::npos);
+  CHECK(para.find("Marginal (between 1 % and 10 %): κ = 0.5 (eta[1], eta[2])") != std::string::npos);
+  CHECK(para.find("Rounding inside the double-precision law is not the problem") != std::string::npos);
+  CHECK(para.find("Safe (no input past the limit and rounding below 1e-06): κ = 0.5 (marginal)") != std::string::npos);
+  CHECK(para.find("not safe: κ = 2 (3 input(s) past the limit") != std::string::npos);
+  // The old verdict, "safe" by the rounding criterion alone, is gone.
+  CHECK(md.find("Safe κ by the machine-precision criterion") == std::string::npos);
+
+  const std::string md331 = read_text(run_report_k331() / "report.md");
+  CHECK(md331.find("- κ = 0.5: safe: no input is unsafe;") != std::string::npos);
+  CHECK(md331.find("Safe (no input past the limit and rounding below 1e-06): κ = 0.5.") != std::string::npos);
+}
+
+namespace {
+
+// The law's u in exact rational arithmetic from a freshly derived design,
+// with the slots mapped by Layout (not by the controller's names).
+void check_high_precision_law(const char* what, int n, int rho, const char* known, const tfgen::rt::Controller& ctl,
+                              int points) {
+  const tfgen::Spec spec = tfgen::make_spec(n, rho, known, tfgen::DesignKind::Ideal, "");
+  const HighPrecisionLaw hp(spec, ctl);
+  const auto design = tfgen::derive(spec);
+  const tfgen::Layout& L = design->layout;
+  REQUIRE(L.in.size() == ctl.in.size());
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.5, 1.5), kd(1.0, 3.0);
+  double worst_u = 0, worst_err = 0, worst_rel = 0;
+  for (int p = 0; p < points; ++p) {
+    std::vector<double> in(L.in.size()), par(L.par.size());
+    for (auto& x : in) x = u(rng);
+    in[L.rho_hat()] = pos(rng);
+    for (int i = 1; i <= L.n; ++i) par[L.slot(L.k(i))] = kd(rng);
+    for (int i = 1; i <= L.rho; ++i) par[L.slot(L.c(i))] = pos(rng), par[L.slot(L.d(i))] = pos(rng);
+    for (int i = 1; i <= L.q; ++i)
+      for (int j = 1; j <= L.q; ++j) par[L.slot(L.Gamma(i, j))] = i == j ? pos(rng) : 0.0;
+    par[L.slot(L.gamma())] = pos(rng);
+    par[L.slot(L.sgn_b())] = u(rng) < 0 ? -1.0 : 1.0;
+    // The controller's vectors, by name.
+    std::vector<double> cin(ctl.in.size()), cpar(ctl.par.size()), out(ctl.out.size());
+    for (std::size_t i = 0; i < L.in.size(); ++i) cin[ctl.in_slot(L.in[i])] = in[i];
+    for (std::size_t i = 0; i < L.par.size(); ++i) cpar[ctl.par_slot(L.par[i])] = par[i];
+    ctl.eval(cin.data(), cpar.data(), out.data());
+    const double u_double = out[ctl.out_slot("u")];
+    const cln::cl_RA exact = tfgen::evaluate<cln::cl_RA>(
+        *design->dag, {design->u.id()},
+        [&](std::uint32_t v) { return cln::rational(cln::cl_DF(L.is_input(v) ? in[L.slot(v)] : par[L.slot(v)])); },
+        [](const tfgen::Rational& r) { return r; })[0];
+    const double ue = cln::double_approx(exact);
+    const double err_exact = cln::double_approx(cln::abs(cln::rational(cln::cl_DF(u_double)) - exact));
+    const HighPrecisionLaw::Value v = hp.eval(cin.data(), cpar.data(), u_double);
+    REQUIRE(std::isfinite(ue));
+    worst_u = std::max(worst_u, std::fabs(v.u - ue) / std::max(std::fabs(ue), 1e-300));
+    worst_err = std::max(worst_err, std::fabs(v.abs_err - err_exact) / std::max(err_exact, 1e-300));
+    worst_rel = std::max(worst_rel, err_exact / std::max(std::fabs(ue), 1e-300));
+  }
+  INFO(what << ": worst |u_hp - u_exact| / |u_exact| = " << worst_u << ", worst relative error of abs_err = " << worst_err
+            << ", worst |u_double - u_exact| / |u_exact| = " << worst_rel);
+  // Measured: 0 and 0 (both cases); 2.0e-14 (n = 3) and 1.6e-13 (n = 4).
+  CHECK(worst_u <= 2.3e-16);   // u_exact rounded to double: at most 1 ulp apart
+  CHECK(worst_err <= 1e-14);   // |u_double − u_exact| from 60 digits agrees with the exact one
+  CHECK(worst_rel < 1e-10);    // the double eval is accurate at these points
+  CHECK(worst_rel > 0);        // and not identical: the comparison sees rounding
+}
+
+}  // namespace
+
+TEST_CASE("HighPrecisionLaw (CLN, 60 digits) agrees with the law in exact rational arithmetic at seeded points",
+          "[runtime][sensitivity][fp_error]") {
+  check_high_precision_law("n = rho = 3, a0 known", 3, 3, "a0=0", TFGEN_LINKED_CONTROLLER(case_n3_m0_a0), 40);
+  check_high_precision_law("n = 4, m = 2", 4, 2, "", TFGEN_LINKED_CONTROLLER(case_n4_m2), 20);
+}
+
+TEST_CASE("sensitivity report: the measured rounding error along the run and the eps-model's prediction",
+          "[runtime][sensitivity][fp_error]") {
+  const fs::path out = run_report();
+  const json r = read_json(out / "report.json");
+  REQUIRE(r["runs"].size() == 2);
+  for (const auto& run : r["runs"]) {
+    const json& f = run["fp_error"];
+    const double meas = f["measured"], pred = f["predicted"];
+    INFO("kappa " << run["kappa"] << ": measured " << meas << ", predicted " << pred << ", ratio " << pred / meas);
+    CHECK(meas > 0);
+    CHECK(meas < 1e-8);  // measured: 9.4e-13 (κ = 0.5), 7.7e-10 (κ = 2) of max|u|
+    // The ε-model's pred = max_t Σ_x Dx |x| 2^-53 / ε over-predicts the
+    // measured error: by 6.1x (κ = 0.5) and 4.6x (κ = 2) here, 1.8x to 6.1x
+    // over the 17 runs of scripts/sensitivity_report.sh. [1, 20] keeps a
+    // margin of 1.8x below and 3.3x above what was measured.
+    CHECK(pred / meas >= 1.0);
+    CHECK(pred / meas <= 20.0);
+    CHECK(f["samples"] == run["samples"]);  // t_end 4 s: CLN at every sample
+    // fp_error.csv: err = |u − u_exact| / max|u| row by row, its max the
+    // reported one, and u the run's own.
+    const std::string dir = run["dir"];
+    const Csv csv = read_csv(out / dir / "fp_error.csv"), sens = read_csv(out / dir / "sensitivity.csv");
+    REQUIRE(csv.rows.size() == sens.rows.size());
+    double worst = 0, mx = 0;
+    for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+      const auto& row = csv.rows[k];
+      CHECK(row[csv.col("u")] == sens.rows[k][sens.col("u")]);
+      const double err = std::fabs(row[csv.col("u")] - row[csv.col("u_exact")]) / run["max_abs_u"].get<double>();
+      // u_exact is rounded to double: err is exact only to about 1 ulp of u.
+      worst = std::max(worst, std::fabs(err - row[csv.col("err")]));
+      mx = std::max(mx, row[csv.col("err")]);
+    }
+    CHECK(worst <= 4e-16 * 30);  // max|u| ≈ 28: 1 ulp of u relative to max|u|
+    CHECK(mx == meas);
+  }
+}
+
+TEST_CASE("sensitivity report: nu_1_J(t) equals the closed form of tfgen --format json at every sample",
+          "[runtime][sensitivity][nu]") {
+  const fs::path out = run_report();
+  const json r = read_json(out / "report.json");
+  // The closed form from the generator's command line, for the run's k.
+  const fs::path gen = out / "tfgen_closed_form";
+  const std::string cmd = std::string("'") + TFGEN_TFGEN +
+                          "' --n 3 --rho 3 --known a0=0 --sensitivity eta1 --k 12,48,64 --format json --out '" +
+                          gen.string() + "' > '" + (out / "closed_form.json").string() + "'";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const json cf = read_json(out / "closed_form.json");
+  CHECK(cf["input"] == "eta[1]");
+  CHECK(cf["k"] == r["runs"][0]["k"]);
+  REQUIRE(cf["leading"]["j"] == 12);
+  REQUIRE(cf["leading"]["terms"].size() == 12);
+  for (const char* run : {"kappa_0.5", "kappa_2"}) {
+    const Csv traj = read_csv(out / run / "trajectory.csv"), sens = read_csv(out / run / "sensitivity.csv");
+    REQUIRE(traj.rows.size() == sens.rows.size());
+    double worst = 0, peak = 0;
+    for (std::size_t k = 0; k < traj.rows.size(); ++k) {
+      double v = 0;
+      for (const auto& term : cf["leading"]["terms"]) {
+        double t = term["coeff"];
+        for (const auto& [name, e] : term["powers"].items())
+          t *= std::pow(traj.rows[k][traj.col(name == "yr[0]" ? "yr" : name)], e.get<int>());
+        v += t;
+      }
+      const double got = sens.rows[k][sens.col("nu_1_J")];
+      worst = std::max(worst, std::fabs(got - v));
+      peak = std::max(peak, std::fabs(v));
+    }
+    INFO(run << ": max |nu_1_J - closed form| = " << worst << ", max |nu_{1,12}| = " << peak);
+    CHECK(peak > 5e5);  // ν_{1,12} ≈ 1e6 (Figure 5.3): 1.6e6 and 2.8e6 here
+    CHECK(worst <= 1e-13 * peak);  // measured: 3.9e-15 (κ = 0.5), 3.3e-15 (κ = 2)
   }
 }

@@ -1,6 +1,7 @@
 // The sensitivity analysis of spec section 6 (issue 4): degrees and ν_{1,J}
 // for the thesis's n = ρ = 3 controller, and the emitted code for every ν_ij
-// against an exact polynomial fit of u(x) − u(x + ε) at several ε and κ.
+// against an exact polynomial fit of u(x) − u(x + ε) at several ε and κ;
+// the JSON of one input and of all, from the library and from `tfgen`.
 #include "case_n2_m1_sens_y.hpp"
 #include "case_n3_m0_a0_sens_eta_1.hpp"
 #include "case_n4_m2_sens_theta_hat_2.hpp"
@@ -14,8 +15,13 @@
 #include <cln/real.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
+#include <unistd.h>
 
 using namespace tfgen;
 using namespace tfgen_test;
@@ -260,4 +266,99 @@ TEST_CASE("with k = (12.26, 62.5, 135), nu_{1,12} is the thesis's (5.21)", "[sen
   CHECK(three_digits(c["y eta[1] "], +8.24e8));  // (5.21): −8.24e8 (y − y_r) η_1
   CHECK(three_digits(c["y eta[2] "], -8.07e7));  // ours −8.08e7 when rounded
   CHECK(three_digits(c["y eta[3] "], -1.28e5));
+}
+
+TEST_CASE("sensitivity JSON records k and sgn_b; all inputs make one document", "[sensitivity][json]") {
+  const Spec spec = spec_of(3, 3, "a0=0");
+  SensitivityOptions opt;
+  opt.k = {Rational(613) / 50, Rational(125) / 2, 135};  // the thesis's fitted k
+  opt.leading = false;
+  std::vector<Sensitivity> all;
+  for (const std::string& x : sensitivity_inputs(spec)) all.push_back(analyze_sensitivity(spec, x, opt));
+  const auto one = nlohmann::json::parse(sensitivity_json(all[1]));
+  CHECK(one["input"] == "eta[1]");
+  CHECK(one["k"] == nlohmann::json{12.26, 62.5, 135.0});
+  CHECK(one["sgn_b"] == 1);
+  CHECK(one["degrees"] == nlohmann::json{{"eps", 9}, {"kappa", 12}});
+  const auto doc = nlohmann::json::parse(sensitivity_json(all));
+  REQUIRE(doc.is_object());
+  REQUIRE(doc.size() == 1);
+  REQUIRE(doc["inputs"].size() == 11);
+  for (std::size_t i = 0; i < all.size(); ++i) CHECK(doc["inputs"][i] == nlohmann::json::parse(sensitivity_json(all[i])));
+  // k as a --k argument: exact decimals, else p/q; it parses back exactly.
+  const std::vector<Rational> ks{12, Rational(613) / 50, Rational(1) / 3, Rational(-1) / 8, Rational(3) / 100};
+  CHECK(k_argument(ks) == "12,12.26,1/3,-0.125,0.03");
+  std::size_t start = 0;
+  const std::string text = k_argument(ks);
+  for (const Rational& k : ks) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    CHECK(parse_rational(text.substr(start, comma - start)) == k);
+    start = comma + 1;
+  }
+}
+
+namespace {
+
+// Runs the tfgen binary; returns its stdout.
+std::string run_tfgen(const std::string& args, const std::filesystem::path& out) {
+  const std::filesystem::path stdout_file = out.string() + ".stdout";
+  const std::string cmd = std::string("'") + TFGEN_TFGEN + "' " + args + " --out '" + out.string() + "' > '" +
+                          stdout_file.string() + "'";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  std::ifstream f(stdout_file);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+}  // namespace
+
+TEST_CASE("tfgen --sensitivity --format json: one JSON document for one input and for all", "[sensitivity][json][cli]") {
+  namespace fs = std::filesystem;
+  const fs::path tmp = fs::temp_directory_path() / ("tfgen_sens_json_" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } cleanup{tmp};
+  // One input: the issue's contract, an object with "degrees" and "leading".
+  const std::string one_text = run_tfgen("--n 3 --rho 3 --known a0=0 --sensitivity eta1 --k 3,3,1 --format json", tmp / "one");
+  const auto one = nlohmann::json::parse(one_text);  // throws on a second document
+  REQUIRE(one.is_object());
+  CHECK(one["input"] == "eta[1]");
+  CHECK(one["k"] == nlohmann::json{3.0, 3.0, 1.0});
+  CHECK(one["degrees"] == nlohmann::json{{"eps", 9}, {"kappa", 12}});
+  CHECK(one["leading"]["i"] == 1);
+  CHECK(one["leading"]["j"] == 12);
+  REQUIRE(one["leading"]["terms"].size() == 12);
+  for (const auto& t : one["leading"]["terms"]) {
+    CHECK(t["coeff"].is_number());
+    CHECK(t["powers"]["rho_hat"] == 9);
+  }
+  // The header's banner regenerates it with the same k, and the manifest is
+  // the printed object.
+  std::ifstream h(tmp / "one" / "tf_n3_m0_sens_eta_1.hpp");
+  const std::string header((std::istreambuf_iterator<char>(h)), {});
+  CHECK(header.find("// Regenerate: tfgen --n 3 --rho 3 --known a0=0 --sensitivity eta[1] --k 3,3,1\n") != std::string::npos);
+  std::ifstream m(tmp / "one" / "tf_n3_m0_sens_eta_1.json");
+  CHECK(nlohmann::json::parse(m) == one);
+  // All inputs: {"inputs": [...]}, each element the single-input object
+  // (degrees only here, which keeps the test fast).
+  const std::string all_text =
+      run_tfgen("--n 3 --rho 3 --known a0=0 --sensitivity all --degrees-only --format json", tmp / "all");
+  CHECK(std::count(all_text.begin(), all_text.end(), '\n') == 1);
+  const auto all = nlohmann::json::parse(all_text);
+  REQUIRE(all.is_object());
+  REQUIRE(all["inputs"].size() == 11);
+  const std::vector<std::string> names = sensitivity_inputs(spec_of(3, 3, "a0=0"));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    INFO(names[i]);
+    CHECK(all["inputs"][i]["input"] == names[i]);
+    CHECK(all["inputs"][i]["k"] == nlohmann::json{12.0, 48.0, 64.0});  // default K(s) = (s + 4)^3
+  }
+  const auto eta1 = nlohmann::json::parse(
+      run_tfgen("--n 3 --rho 3 --known a0=0 --sensitivity eta1 --degrees-only --format json", tmp / "eta1"));
+  CHECK(all["inputs"][1] == eta1);
 }
