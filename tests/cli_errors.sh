@@ -42,6 +42,9 @@ expect_error "not 'cpp' or 'c'" --n 3 --rho 3 --lang fortran
 expect_error "not 'double' or 'float'" --n 3 --rho 3 --scalar half
 expect_error "not 'euler' or 'rk4'" --n 3 --rho 3 --step midpoint
 expect_error "not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --lang c
+expect_error "not available for --design robust" --n 4 --rho 2 --design robust --lang c
+expect_error "not available for --design robust" --n 4 --rho 2 --design robust --scalar float
+expect_error "not available for --design robust" --n 4 --rho 2 --design robust --lang c --scalar float
 # An output path that cannot be written: a regular file in the way.
 touch "$tmp/file"
 "$tfgen" --n 2 --rho 2 --out "$tmp/file/sub" 2>"$tmp/stderr"; rc=$?

@@ -9,7 +9,8 @@
 //               form as in the runtime, in double, RK4 substeps of at most
 //               1e-4 s under the held u (zero-order hold).
 // The controller sees y and y_r rounded to its scalar type; nothing else
-// differs between a float and a double run.
+// differs between a float and a double run. The tracking error and the
+// recorded y are the plant's (double) y, never the rounded one.
 #pragma once
 
 #include <algorithm>
@@ -25,14 +26,14 @@ struct Setup {
   double t_end = 20.0;
   double tail_from = 15.0;
   double bound = 1e6;    // |u| or |y| above this: diverged
-  bool record = false;   // keep u(t_k), y(t_k)
+  bool record = false;   // keep u(t_k), y(t_k) (the plant's y, double)
 };
 
 struct Run {
   bool finished = true;  // reached t_end bounded, every status OK
   int status = 0;        // the first status other than OK, or 0
   double t_stop = 0;     // time of the last period
-  double tail = 0;       // max |y − y_r| over t ≥ tail_from
+  double tail = 0;       // max |y − y_r| over t ≥ tail_from (the plant's y, double)
   double e_inf = 0;      // max |y − y_r|
   double u_inf = 0;      // max |u|
   long steps = 0;
@@ -126,7 +127,10 @@ Run run(const Setup& su, Init init, Step step, Status status, State& s) {
     r.t_stop = t;
     r.steps = k + 1;
     const int st = status(s);
-    const double e = std::fabs(static_cast<double>(y) - ref.x[0]);
+    // The plant's y in double, not the rounded y the controller sees: with
+    // float, |float(y) − y_r| is 0 whenever y and y_r round to the same
+    // float, which would show tracking below float's resolution.
+    const double e = std::fabs(p.x[0] - ref.x[0]);
     if (st != 0 || !(std::fabs(static_cast<double>(u)) <= su.bound) || !(std::fabs(p.x[0]) <= su.bound)) {
       r.finished = false;
       r.status = st;
@@ -137,7 +141,7 @@ Run run(const Setup& su, Init init, Step step, Status status, State& s) {
     if (t >= su.tail_from - 1e-12) r.tail = std::max(r.tail, e);
     if (su.record) {
       r.u.push_back(static_cast<double>(u));
-      r.y.push_back(static_cast<double>(y));
+      r.y.push_back(p.x[0]);
     }
     if (k == n) break;
     p.advance(static_cast<double>(u), su.dt);

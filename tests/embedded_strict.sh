@@ -9,6 +9,8 @@
 #     step() links with the C driver (gcc, no libstdc++).
 # -Wdouble-promotion on the float variants proves there is no double
 # arithmetic in them (float literals and float math throughout).
+#   - with -ffast-math, -ffinite-math-only or -Ofast the step headers must
+#     not compile (their #error), C and C++.
 set -u
 tfgen=$1
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -115,5 +117,27 @@ EOF
     done
   done
 done
+# The step refuses -ffast-math and -ffinite-math-only (they fold isfinite()
+# to 1, so a NaN y would return u = NaN with STATUS_OK): each compile must
+# fail with the step header's #error, in C and C++, double and float.
+refused=0
+for name in e31_d e31_f e42_d; do
+  dir="$tmp/$name"
+  [ -f "$dir/use.c" ] || { fail "no $name to compile with -ffast-math"; continue; }
+  for flag in -ffast-math -ffinite-math-only -Ofast; do
+    for cc in gcc clang g++ clang++; do
+      case $cc in *++) src=use.cpp; flags=$cxxflags; hdr=${name}_step.hpp ;; *) src=use.c; flags=$cflags; hdr=${name}_step.h ;; esac
+      # shellcheck disable=SC2086
+      if $cc $flags -O2 $flag -c "$dir/$src" -I"$dir" -o "$dir/fast.o" 2>"$tmp/err"; then
+        fail "$cc $flag $name: compiled, but the step must refuse $flag"
+      elif ! grep -q "$hdr: -ffast-math/-ffinite-math-only remove" "$tmp/err"; then
+        fail "$cc $flag $name: failed without the step's #error:"; head -5 "$tmp/err"
+      else
+        refused=$((refused+1))
+      fi
+    done
+  done
+done
+echo "the step refused $refused -ffast-math/-ffinite-math-only/-Ofast compiles"
 echo "compiled $count variant/compiler/optimisation combinations, $fails failed"
 [ $fails -eq 0 ]

@@ -4,9 +4,12 @@
 //     variant to the last bit, eval and step, double and float;
 //   - the float variant stays within the documented error of double along
 //     the closed loop;
-//   - the step loop tracks as well as the runtime's RK4 at the same period;
+//   - the step loop tracks as well as the runtime's RK4 at the same period
+//     (Euler at 1e-3 s, RK4 at 1e-4 s; at 1e-3 s RK4's gap is its hold of y
+//     and y_r, shown by feeding it the true ones);
 //   - step reports bad input and a state that stops being finite;
-//   - the documented sampling limits (bench/embedded_limits.cpp);
+//   - the documented sampling limits (bench/embedded_limits.cpp), double
+//     and float;
 //   - the filter part of step_euler / step_rk4 against the exact solution.
 #include "emb2_cpp_d_step.hpp"
 #include "emb4_cpp_d_step.hpp"
@@ -25,6 +28,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <limits>
 #include <random>
 
@@ -152,6 +156,82 @@ double runtime_tail(double a1, double kappa, double dt) {
   return stats.e_inf_tail;
 }
 
+// step_rk4 of emb_cpp_d with one change: its stages see the true y and y_r at
+// their times (t_k + dt/2, t_k + dt) instead of the held y(t_k), y_r(t_k).
+// The plant is deterministic under the held u, so advancing a copy of it
+// gives them exactly (no firmware can know them at t_k; this only tells
+// where step_rk4's gap to the runtime comes from). u, the stages and the
+// summation are step_rk4's own (step_detail); κ = 0.5, max |y − y_r| over
+// t ≥ 15 s.
+double rk4_true_inputs_tail(double a1, double dt) {
+  using namespace emb_cpp_d;
+  namespace sd = step_detail;
+  static_assert(sd::IN_Y == 0 && sd::IN_X == 1 + RHO + 1, "y, yr[0..RHO], x: the slots this loop writes");
+  emb::Plant p;
+  p.a1 = a1;
+  emb::Reference ref;
+  double par[N_PAR];
+  emb::ch5_params(par, 0.5);
+  State s;
+  init(s, nullptr, 1.0);
+  double tail = 0;
+  const long n = std::lround(20.0 / dt);
+  for (long k = 0; k <= n; ++k) {
+    double in[N_IN], stage[N_IN], out[N_OUT], z[RHO], inc[4][NX], x1[NX], c1[NX];
+    if (!sd::load(s, p.x[0], ref.x, dt, in)) return -1.0;  // never: y, y_r finite, dt > 0
+    eval(in, par, out);
+    const double u = out[sd::OUT_U];
+    sd::save_z(out, z);
+    if (static_cast<double>(k) * dt >= 15.0 - 1e-12) tail = std::max(tail, std::fabs(p.x[0] - ref.x[0]));
+    if (k == n) break;
+    emb::Plant half = p, end;
+    half.advance(u, 0.5 * dt);
+    end = half;
+    end.advance(u, 0.5 * dt);
+    emb::Reference ref_half = ref;
+    ref_half.step(1.0, 0.5 * dt);
+    ref.step(1.0, dt);
+    sd::rates(in, par, out, u, inc[0]);
+    const double h[3] = {0.5 * dt, 0.5 * dt, dt};
+    for (int j = 1; j < 4; ++j) {
+      sd::stage_at(in, h[j - 1], inc[j - 1], stage);
+      stage[sd::IN_Y] = j < 3 ? half.x[0] : end.x[0];
+      for (int i = 0; i <= RHO; ++i) stage[1 + i] = j < 3 ? ref_half.x[i] : ref.x[i];
+      eval(stage, par, out);
+      sd::rates(stage, par, out, u, inc[j]);
+    }
+    for (int i = 0; i < NX; ++i) inc[0][i] = dt / 6.0 * (inc[0][i] + 2.0 * (inc[1][i] + inc[2][i]) + inc[3][i]);
+    sd::advance(s, in + sd::IN_X, inc[0], x1, c1);
+    sd::commit(s, x1, c1, z, u);
+    if (s.status != STATUS_OK) return -1.0;
+    p = end;
+  }
+  return tail;
+}
+
+// Stable at 0.9x the documented largest stable period, unstable at 1.1x
+// (stable: 20 s bounded with every status OK and max |y − y_r| over t ≥ 15 s
+// below 1e-2).
+struct Limit { double a1, kappa; bool euler; double dt; };
+
+template <class Tr>
+void check_limits(std::initializer_list<Limit> limits) {
+  for (const Limit L : limits) {
+    emb::Setup su;
+    su.a1 = L.a1;
+    su.kappa = L.kappa;
+    su.dt = 0.9 * L.dt;
+    const emb::Run good = run_loop<Tr>(su, L.euler, false);
+    su.dt = 1.1 * L.dt;
+    const emb::Run bad = run_loop<Tr>(su, L.euler, false);
+    INFO("a1 = " << L.a1 << ", kappa = " << L.kappa << (L.euler ? ", euler" : ", rk4") << ", limit " << L.dt
+                 << ": at 0.9x finished " << good.finished << " tail " << good.tail << "; at 1.1x finished "
+                 << bad.finished << " tail " << bad.tail << " t_stop " << bad.t_stop);
+    CHECK((good.finished && good.tail < 1e-2));
+    CHECK_FALSE((bad.finished && bad.tail < 1e-2));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("embedded: the C99 variant equals the C++ variant to the last bit", "[embedded]") {
@@ -216,9 +296,36 @@ TEST_CASE("embedded: the step loop tracks as well as the runtime's RK4 at the sa
     CHECK(rt < 1e-3);
     CHECK(eu.tail < 1e-3);
     CHECK(rk.tail < 1e-3);
-    CHECK(eu.tail < 2 * rt);
-    CHECK(rk.tail < 2 * rt);
+    // Forward Euler: the runtime's error to 0.2 % (measured 0.998x, 1.0003x).
+    CHECK(eu.tail < 1.05 * rt);
+    // RK4 at 1e-3 s: 1.82x the runtime's on the stable plant (0.40x on the
+    // unstable one), from holding y and y_r over its stages (below).
+    CHECK(rk.tail < 1.9 * rt);
     CHECK(ec.tail == eu.tail);
+  }
+}
+
+// docs/embedded.md, "Tracking against the runtime's RK4": step_rk4's gap is
+// the hold of y and y_r inside the period. With the true y and y_r at its
+// stage times it is the runtime's error to 0.1 % at 1e-3 s (measured 0.9998x,
+// 1.0002x); with the hold it matches at a tenth of the period (measured
+// 1.026x, 0.930x at 1e-4 s).
+TEST_CASE("embedded: step_rk4 matches the runtime's RK4 at 1e-4 s; its gap at 1e-3 s is the hold of y and y_r",
+          "[embedded]") {
+  for (const double a1 : {5.0, -1.0}) {
+    const double rt = runtime_tail(a1, 0.5, 1e-3);
+    const double true_inputs = rk4_true_inputs_tail(a1, 1e-3);  // -1: the run failed
+    const double rt_fine = runtime_tail(a1, 0.5, 1e-4);
+    emb::Setup su;
+    su.a1 = a1;
+    su.dt = 1e-4;
+    const emb::Run rk = run_loop<N3D>(su, false, false);
+    INFO("a1 = " << a1 << ": max|y - yr| for t >= 15 s at 1e-3 s: runtime RK4 " << rt
+                 << ", step_rk4 with the true y, y_r at its stages " << true_inputs << "; at 1e-4 s: runtime RK4 "
+                 << rt_fine << ", step_rk4 " << rk.tail);
+    REQUIRE(rk.finished);
+    CHECK(std::fabs(true_inputs / rt - 1.0) < 1e-2);
+    CHECK(rk.tail < 1.05 * rt_fine);
   }
 }
 
@@ -289,26 +396,18 @@ TEST_CASE("embedded: step reports bad input and a state that stops being finite"
 }
 
 // The largest stable periods measured by bench/embedded_limits.cpp and
-// listed in docs/embedded.md (stable: 20 s bounded with every status OK and
-// max |y − y_r| over t ≥ 15 s below 1e-2): stable at 0.9x, unstable at 1.1x.
+// listed in docs/embedded.md: stable at 0.9x, unstable at 1.1x
+// (check_limits), double and float.
 TEST_CASE("embedded: the documented sampling limits", "[embedded]") {
-  struct Limit { double a1, kappa; bool euler; double dt; };
-  for (const Limit L : {Limit{5, 0.5, true, 1.47e-3}, Limit{5, 0.5, false, 1.45e-3}, Limit{5, 2.0, true, 1.77e-5},
-                        Limit{5, 2.0, false, 1.81e-5}, Limit{-1, 0.5, true, 1.65e-3}, Limit{-1, 0.5, false, 1.65e-3},
-                        Limit{-1, 2.0, true, 2.61e-5}, Limit{-1, 2.0, false, 2.57e-5}}) {
-    emb::Setup su;
-    su.a1 = L.a1;
-    su.kappa = L.kappa;
-    su.dt = 0.9 * L.dt;
-    const emb::Run good = run_loop<N3D>(su, L.euler, false);
-    su.dt = 1.1 * L.dt;
-    const emb::Run bad = run_loop<N3D>(su, L.euler, false);
-    INFO("a1 = " << L.a1 << ", kappa = " << L.kappa << (L.euler ? ", euler" : ", rk4") << ", limit " << L.dt
-                 << ": at 0.9x finished " << good.finished << " tail " << good.tail << "; at 1.1x finished "
-                 << bad.finished << " tail " << bad.tail << " t_stop " << bad.t_stop);
-    CHECK((good.finished && good.tail < 1e-2));
-    CHECK_FALSE((bad.finished && bad.tail < 1e-2));
-  }
+  check_limits<N3D>({Limit{5, 0.5, true, 1.47e-3}, Limit{5, 0.5, false, 1.45e-3}, Limit{5, 2.0, true, 1.77e-5},
+                     Limit{5, 2.0, false, 1.81e-5}, Limit{-1, 0.5, true, 1.65e-3}, Limit{-1, 0.5, false, 1.65e-3},
+                     Limit{-1, 2.0, true, 2.61e-5}, Limit{-1, 2.0, false, 2.57e-5}});
+}
+
+TEST_CASE("embedded: the documented sampling limits in float", "[embedded]") {
+  check_limits<N3F>({Limit{5, 0.5, true, 1.47e-3}, Limit{5, 0.5, false, 1.44e-3}, Limit{5, 2.0, true, 1.77e-5},
+                     Limit{5, 2.0, false, 1.81e-5}, Limit{-1, 0.5, true, 1.63e-3}, Limit{-1, 0.5, false, 1.65e-3},
+                     Limit{-1, 2.0, true, 2.60e-5}, Limit{-1, 2.0, false, 2.56e-5}});
 }
 
 // With Γ = 0 and γ = 0 the estimates stay put and x = (η, λ) follows a
