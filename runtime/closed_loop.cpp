@@ -183,17 +183,21 @@ void ClosedLoop::powers(const double* v, Eigen::MatrixXd& out) const {
     for (int i = 0; i < nn; ++i) out(i, j + 1) = -gains_.k[i] * out(0, j) + (i + 1 < nn ? out(i + 1, j) : 0.0);
 }
 
-Eigen::VectorXd ClosedLoop::x_hat() const {
+void ClosedLoop::x_hat(Eigen::VectorXd& xh) const {
   // x̂ = −A0^n η − Σ_i a_i A0^i η + Σ_j b_j A0^j λ   ((2.14), Ξ, ξ, v_j of spec section 2)
   const int nn = n(), m = plant_.m;
-  Eigen::VectorXd xh = -eta_pow_.col(nn);
+  xh = -eta_pow_.col(nn);
   for (int i = 0; i < nn; ++i) xh -= plant_.a[nn - 1 - i] * eta_pow_.col(i);
   for (int j = 0; j <= m; ++j) xh += plant_.b[m - j] * lam_pow_.col(j);
-  return xh;
 }
 
 Signals ClosedLoop::observe(const double* s, double t) {
   Signals g;
+  observe_into(s, t, g);
+  return g;
+}
+
+void ClosedLoop::observe_into(const double* s, double t, Signals& g) {
   g.t = t;
   double* out = out_.data();
   if (perturb_slot_ >= 0) {  // u as applied; z from the true inputs
@@ -213,13 +217,22 @@ Signals ClosedLoop::observe(const double* s, double t) {
   const Eigen::Map<const Eigen::VectorXd> x(s + x0(), nn), th(s + theta0(), q());
   powers(s + eta0(), eta_pow_);
   powers(s + lambda0(), lam_pow_);
-  g.eps = x - x_hat();
+  x_hat(x_hat_);
+  g.eps.resize(nn);
+  g.eps.noalias() = x - x_hat_;
   // V of spec section 5.
-  const Eigen::VectorXd th_t = theta_u_ - th;
+  Eigen::VectorXd& th_t = theta_tilde_;
+  th_t.resize(q());
+  th_t.noalias() = theta_u_ - th;
   const double rho_t = 1.0 / plant_.b[0] - s[rho_hat0()];
   const double sum_inv_4d = (1.0 / (4.0 * gains_.d.array())).sum();
-  g.V = 0.5 * g.z.squaredNorm() + 0.5 * th_t.dot(Gamma_inv_ * th_t) +
-        std::fabs(plant_.b[0]) / (2.0 * gains_.gamma) * rho_t * rho_t + sum_inv_4d * g.eps.dot(P_ * g.eps);
+  work_.resize(q());
+  work_.noalias() = Gamma_inv_ * th_t;
+  const double th_Gamma_th = th_t.dot(work_);
+  work_.resize(nn);
+  work_.noalias() = P_ * g.eps;
+  g.V = 0.5 * g.z.squaredNorm() + 0.5 * th_Gamma_th + std::fabs(plant_.b[0]) / (2.0 * gains_.gamma) * rho_t * rho_t +
+        sum_inv_4d * g.eps.dot(work_);
 
   // ω over all of θ (spec section 2; row 2 is absent when n = 1), then
   // restricted to the unknown entries.
@@ -247,7 +260,6 @@ Signals ClosedLoop::observe(const double* s, double t) {
   const double b_tilde = rho() >= 2 ? b_m - th_full[0] : 0.0;
   g.phi = (nn >= 2 ? g.eps[1] : 0.0) + omega_th;
   g.psi = (rho_hat * b_tilde + b_m * rho_t) * dyr_ab1;
-  return g;
 }
 
 void ClosedLoop::initialize_trajectory(std::vector<double>& s) const {

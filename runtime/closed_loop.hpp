@@ -91,8 +91,10 @@ class ClosedLoop {
 
   // ds = f(t, s); evaluates the control law once.
   void rhs(const double* s, double t, double* ds);
-  // Signals at (t, s); V uses the true θ.
+  // Signals at (t, s); V uses the true θ. observe_into reuses g's buffers
+  // (no allocation once g has been filled: the sampling path).
   Signals observe(const double* s, double t);
+  void observe_into(const double* s, double t, Signals& g);
 
   const Plant& plant() const { return plant_; }
   const Gains& gains() const { return gains_; }
@@ -112,7 +114,7 @@ class ClosedLoop {
   void fill_inputs(const double* s, double t, double* in) const;
   void eval(const double* s, double t, bool perturbed, double* out);
   void powers(const double* v, Eigen::MatrixXd& out) const;  // [v, A0 v, ..., A0^n v]
-  Eigen::VectorXd x_hat() const;  // (2.14) x̂ = ξ + Ωᵀθ, from eta_pow_, lam_pow_
+  void x_hat(Eigen::VectorXd& xh) const;  // (2.14) x̂ = ξ + Ωᵀθ, from eta_pow_, lam_pow_
 
   Controller ctl_;
   Plant plant_;
@@ -127,7 +129,7 @@ class ClosedLoop {
   Eigen::VectorXd theta_u_, theta_;
   // Workspace of observe().
   Eigen::MatrixXd eta_pow_, lam_pow_;
-  Eigen::VectorXd omega_full_, theta_full_;
+  Eigen::VectorXd omega_full_, theta_full_, x_hat_, theta_tilde_, work_;
   std::vector<double> par_;
   std::vector<double> in_, out_, out_clean_;  // out_clean_: the unperturbed law, for ‖z‖₂
   // Slots.

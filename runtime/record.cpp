@@ -8,6 +8,10 @@
 
 namespace tfgen::rt {
 
+namespace {
+constexpr std::size_t kBatchRows = 256;
+}
+
 TrajectoryWriter::TrajectoryWriter(const std::string& path, const ClosedLoop& loop) : loop_(loop) {
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error("cannot write '" + path + "'");
@@ -22,34 +26,78 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const ClosedLoop& lo
   for (std::size_t i = 0; i < columns_.size(); ++i) head += (i ? "," : "") + columns_[i];
   std::fprintf(f_, "%s\n", head.c_str());
   std::fflush(f_);
+  width_ = columns_.size();
+  batch_.reserve(width_ * kBatchRows);
+  pending_.reserve(width_ * kBatchRows);
+  worker_ = std::thread([this] { run(); });
 }
 
 TrajectoryWriter::~TrajectoryWriter() {
-  if (f_) std::fclose(f_);
+  flush();
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    done_ = true;
+  }
+  cv_.notify_all();
+  worker_.join();
+  std::fclose(f_);
 }
 
 void TrajectoryWriter::write(const double* s, const Signals& g) {
-  line_.clear();
-  auto put = [this](double v) {  // shortest round-trip form
-    char buf[32];
-    char* p = buf;
-    if (line_.size()) *p++ = ',';
-    p = std::to_chars(p, buf + sizeof buf, v).ptr;
-    line_.append(buf, p);
-  };
-  put(g.t);
-  put(g.y);
-  put(g.yr);
-  put(g.u);
-  for (int i = 0; i < loop_.ref0(); ++i) put(s[i]);
-  for (int i = 0; i < g.z.size(); ++i) put(g.z[i]);
-  put(g.V);
-  for (int j = 1; j <= loop_.rho(); ++j) put(s[loop_.ref0() + j]);
-  line_.push_back('\n');
-  std::fwrite(line_.data(), 1, line_.size(), f_);
+  batch_.push_back(g.t);
+  batch_.push_back(g.y);
+  batch_.push_back(g.yr);
+  batch_.push_back(g.u);
+  batch_.insert(batch_.end(), s, s + loop_.ref0());
+  batch_.insert(batch_.end(), g.z.data(), g.z.data() + g.z.size());
+  batch_.push_back(g.V);
+  batch_.insert(batch_.end(), s + loop_.ref0() + 1, s + loop_.ref0() + 1 + loop_.rho());
+  if (batch_.size() >= width_ * kBatchRows) hand_over();
 }
 
-void TrajectoryWriter::flush() { std::fflush(f_); }
+void TrajectoryWriter::hand_over() {
+  std::unique_lock<std::mutex> lock(m_);
+  cv_.wait(lock, [this] { return pending_.empty(); });
+  pending_.swap(batch_);
+  lock.unlock();
+  cv_.notify_all();
+}
+
+void TrajectoryWriter::run() {
+  std::vector<double> rows;
+  fmt::memory_buffer text;
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> lock(m_);
+      cv_.wait(lock, [this] { return !pending_.empty() || done_; });
+      if (pending_.empty()) return;  // done_
+      rows.swap(pending_);  // pending_ is now empty (rows was)
+      idle_ = false;
+    }
+    text.clear();
+    char buf[32];
+    for (std::size_t i = 0; i < rows.size(); ++i) {  // shortest round-trip form
+      const char* end = std::to_chars(buf, buf + sizeof buf, rows[i]).ptr;
+      text.append(buf, end);
+      text.push_back((i + 1) % width_ ? ',' : '\n');
+    }
+    std::fwrite(text.data(), 1, text.size(), f_);
+    rows.clear();
+    {
+      // Signal "idle" only once the rows are written: flush() waits on it.
+      std::lock_guard<std::mutex> lock(m_);
+      idle_ = true;
+    }
+    cv_.notify_all();
+  }
+}
+
+void TrajectoryWriter::flush() {
+  if (!batch_.empty()) hand_over();
+  std::unique_lock<std::mutex> lock(m_);
+  cv_.wait(lock, [this] { return pending_.empty() && idle_; });
+  std::fflush(f_);
+}
 
 void RunStats::add(const ClosedLoop& loop, const double* s, const Signals& g) {
   const double e = std::fabs(g.y - g.yr);

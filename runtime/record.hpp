@@ -8,14 +8,21 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <condition_variable>
 #include <cstdio>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace tfgen::rt {
 
-// Streams rows through a 64 KiB buffer; flush() (and the destructor) write
-// it out, so a run that stops on divergence keeps every row written so far.
+// Writes trajectory.csv. write() only copies the row's numbers; a second
+// thread turns batches of rows into text (shortest round-trip form) and
+// writes them, in order, so formatting does not slow the integration (it
+// was 1 µs of a 1.7 µs row). flush() (and the destructor) wait for every row
+// handed over, so a run that stops on divergence keeps every row written so
+// far. The bytes are the same as formatting in place.
 class TrajectoryWriter {
  public:
   TrajectoryWriter(const std::string& path, const ClosedLoop& loop);
@@ -28,10 +35,17 @@ class TrajectoryWriter {
   const std::vector<std::string>& columns() const { return columns_; }
 
  private:
+  void hand_over();  // batch_ → the writer thread (waits while it is busy)
+  void run();        // the writer thread
   const ClosedLoop& loop_;
   std::FILE* f_ = nullptr;
   std::vector<std::string> columns_;
-  fmt::memory_buffer line_;
+  std::size_t width_ = 0;               // numbers per row
+  std::vector<double> batch_, pending_;  // rows being filled / handed over
+  bool done_ = false, idle_ = true;  // idle_: the thread holds no unwritten rows
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::thread worker_;
 };
 
 struct RunStats {

@@ -61,9 +61,10 @@ SimResult simulate(ClosedLoop& loop, State s, const SimOptions& opt, const Obser
   SimResult res;
   auto system = [&loop](const State& x, State& dx, double t) { loop.rhs(x.data(), t, dx.data()); };
   const long long n_samples = std::llround(opt.t_end / opt.sample);
+  Signals g;  // reused: no allocation per sample
   auto visit = [&](const State& x, long long k, double t_actual = -1) {
     const double t = t_actual >= 0 ? t_actual : k * opt.sample;
-    const Signals g = loop.observe(x.data(), t);
+    loop.observe_into(x.data(), t, g);
     res.t_stop = t;
     const std::string bad = check(loop, x.data(), g, opt.bound);
     if (!bad.empty()) {
