@@ -26,4 +26,5 @@ best "n = rho = 3, eta[1]: degrees, nu_{1,12}, code" --n 3 --rho 3 --known a0=0 
 best "n = rho = 3, all 11 inputs" --n 3 --rho 3 --known a0=0 --sensitivity all --k 3,3,1
 best "n = rho = 3, eta[1]: degrees only" --n 3 --rho 3 --known a0=0 --sensitivity eta1 --k 3,3,1 --degrees-only
 best "n = rho = 4, eta[1]: degrees only" --n 4 --rho 4 --sensitivity eta1 --degrees-only
+best "n = rho = 4, eta[1]: degrees and code, no closed form" --n 4 --rho 4 --known a0=0 --sensitivity eta1 --k 4,6,4,1 --no-leading
 best "n = rho = 5, eta[1]: degrees only" --n 5 --rho 5 --sensitivity eta1 --degrees-only

@@ -58,10 +58,10 @@ std::vector<cln::cl_RA> filter_gains(const std::string& text, int n) {
 }
 
 int run_sensitivity(const tfgen::Spec& spec, const std::string& which, const std::string& k_text,
-                    const std::string& format, const std::string& out, bool degrees_only) {
+                    const std::string& format, const std::string& out, bool degrees_only, bool no_leading) {
   tfgen::SensitivityOptions opt;
   opt.k = filter_gains(k_text, spec.n);
-  opt.leading = !degrees_only;
+  opt.leading = !degrees_only && !no_leading;
   std::vector<std::string> inputs;
   if (which == "all") inputs = tfgen::sensitivity_inputs(spec);
   else inputs.push_back(slot_name(which));
@@ -87,7 +87,8 @@ int run_sensitivity(const tfgen::Spec& spec, const std::string& which, const std
     std::printf("%s: I = %d (degree in eps), J = %d (degree in kappa)\n", s.input.c_str(), s.I, s.J);
     for (std::size_t i = 0; i < s.j_range.size(); ++i)
       std::printf("  eps^%zu: kappa^%d .. kappa^%d\n", i + 1, s.j_range[i].first, s.j_range[i].second);
-    if (!degrees_only) std::printf("  nu_{1,%d} = %s\n", s.J, s.leading_text.c_str());
+    if (s.has_leading) std::printf("  nu_{1,%d} = %s\n", s.J, s.leading_text.c_str());
+    else if (!degrees_only) std::printf("  nu_{1,%d}: not derived (--no-leading)\n", s.J);
   }
   return 0;
 }
@@ -100,7 +101,7 @@ int main(int argc, char** argv) {
   std::string known, out = ".", name, design = "ideal";
   bool stats = false, version = false;
   std::string sensitivity, k_text, format = "text";
-  bool degrees_only = false;
+  bool degrees_only = false, no_leading = false;
   std::string lang = "cpp", scalar = "double", step;
   app.add_option("--n", n, "plant order n >= 1 (e.g. --n 3)");
   app.add_option("--rho", rho, "relative degree 1 <= rho <= n (e.g. --rho 3); or give --m");
@@ -127,6 +128,9 @@ int main(int argc, char** argv) {
   app.add_option("--k", k_text, "filter gains k1,...,kn for --sensitivity (default: K(s) = (s+4)^n)");
   app.add_option("--format", format, "--sensitivity output: text (default) or json");
   app.add_flag("--degrees-only", degrees_only, "--sensitivity: degrees and ranges only, no nu_{1,J} and no code");
+  app.add_flag("--no-leading", no_leading,
+               "--sensitivity: degrees and the code for every nu_ij, without the closed form of nu_{1,J}\n"
+               "(which GiNaC does not reach for n = rho = 4)");
   app.add_flag("--version", version, "print the version and exit");
   app.footer(fmt::format("Largest supported sizes: n <= {}, rho <= {}. Exit status 2 on bad input.",
                          tfgen::kMaxN, tfgen::kMaxRho));
@@ -167,7 +171,7 @@ int main(int argc, char** argv) {
   if (!sensitivity.empty()) {
     try {
       return run_sensitivity(tfgen::make_spec(n, rho, known, kind, name), sensitivity, k_text, format, out,
-                             degrees_only);
+                             degrees_only, no_leading);
     } catch (const std::exception& e) {
       return fail(e.what());
     }

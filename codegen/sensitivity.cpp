@@ -333,6 +333,7 @@ Sensitivity analyze_sensitivity(const Spec& spec, const std::string& input, cons
     Coefficients C(*d->dag, p, d->layout);
     const GiNaC::ex nu = -C(root, 1, s.J);  // (5.20) is u − ũ: ν_{1,J} = −[ε κ^J] u(x + ε)
     s.leading = monomials(nu, d->layout);
+    s.has_leading = true;
     s.leading_text = leading_text(s.leading);
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -359,8 +360,13 @@ nlohmann::ordered_json to_json(const Sensitivity& s) {
     for (const auto& [name, e] : m.powers) pw[name] = e;
     terms.push_back({{"coeff", m.coeff}, {"powers", pw}});
   }
-  j["leading"] = {{"i", 1}, {"j", s.J}, {"terms", terms}};
-  j["leading_text"] = s.leading_text;
+  if (s.has_leading) {
+    j["leading"] = {{"i", 1}, {"j", s.J}, {"terms", terms}};
+    j["leading_text"] = s.leading_text;
+  } else {
+    j["leading"] = nullptr;
+    j["leading_text"] = nullptr;
+  }
   return j;
 }
 

@@ -33,6 +33,7 @@ struct Sensitivity {
   int sgn_b = 1;                          // and sgn(b_m)
   int I = 0, J = 0;                       // degrees in ε and κ of u − ũ_x
   std::vector<std::pair<int, int>> j_range;  // for i = 1..I: [j_min, j_max] with ν_ij ≢ 0 (index i−1); {−1,−1} if none
+  bool has_leading = false;               // ν_{1,J} was derived (SensitivityOptions::leading)
   std::vector<Monomial> leading;          // ν_{1,J}, terms in a deterministic order
   std::string leading_text;               // ν_{1,J} written like (5.21)
   double seconds = 0;                     // time of degrees + ν_{1,J}
@@ -49,7 +50,8 @@ Sensitivity analyze_sensitivity(const Spec& spec, const std::string& input, cons
 
 // {"input": x, "k": [k_1, ..., k_n], "sgn_b": ±1, "degrees": {"eps": I,
 // "kappa": J}, "j_range": [...], "leading": {"i": 1, "j": J, "terms":
-// [{"coeff": c, "powers": {"y": 1, ...}}, ...]}, "leading_text": ...}
+// [{"coeff": c, "powers": {"y": 1, ...}}, ...]}, "leading_text": ...};
+// "leading" and "leading_text" are null when ν_{1,J} was not derived.
 std::string sensitivity_json(const Sensitivity& s);
 // Several inputs (`--sensitivity all`): one document {"inputs": [<the
 // object above>, ...]}.

@@ -361,4 +361,14 @@ TEST_CASE("tfgen --sensitivity --format json: one JSON document for one input an
   const auto eta1 = nlohmann::json::parse(
       run_tfgen("--n 3 --rho 3 --known a0=0 --sensitivity eta1 --degrees-only --format json", tmp / "eta1"));
   CHECK(all["inputs"][1] == eta1);
+  CHECK(eta1["leading"].is_null());  // not derived: null, not an empty polynomial
+  // --no-leading: the degrees and the same ν_ij code, without the closed form.
+  const auto nl = nlohmann::json::parse(
+      run_tfgen("--n 3 --rho 3 --known a0=0 --sensitivity eta1 --k 3,3,1 --no-leading --format json", tmp / "nl"));
+  CHECK(nl["degrees"] == one["degrees"]);
+  CHECK(nl["j_range"] == one["j_range"]);
+  CHECK(nl["leading"].is_null());
+  CHECK(nl["leading_text"].is_null());
+  std::ifstream hn(tmp / "nl" / "tf_n3_m0_sens_eta_1.hpp");
+  CHECK(std::string((std::istreambuf_iterator<char>(hn)), {}) == header);
 }
