@@ -396,9 +396,65 @@ plot 'kappa_sweep.csv' using 1:(column('err')) with linespoints lt 1 lw 2 title 
   return {"max_D_kappa.png", "fp_error_kappa.png"};
 }
 
+
+
+// The runs of the p-th plant of a report with several (--plant given more
+// than once), as a report of their own.
+json plant_group(const json& r, std::size_t p) {
+  json s = r;
+  const std::string dir = fmt::format("plant_{}", p + 1);
+  s["plant"] = r["plants"][p];
+  s["runs"] = json::array();
+  for (const auto& run : r["runs"])
+    if (run.value("plant_dir", std::string()) == dir) s["runs"].push_back(run);
+  s["figures"] = json::array();
+  for (const auto& f : r["figures"])
+    if (f.get<std::string>().rfind(dir + "/", 0) == 0) s["figures"].push_back(f);
+  return s;
+}
+
+bool several_plants(const json& r) { return r.contains("plants") && r["plants"].size() > 1; }
+
 }  // namespace
 
 std::string render_markdown(const json& r) {
+  if (several_plants(r)) {
+    // Shared: the setting, the degrees and ν_{1,J}; then each plant's tables,
+    // rounding, verdicts and figures.
+    std::string plants;
+    for (std::size_t p = 0; p < r["plants"].size(); ++p)
+      plants += fmt::format("{}plant_{}: {}", p ? "; " : "", p + 1, coefs(r["plants"][p]));
+    bool thesis = false;
+    for (std::size_t p = 0; p < r["plants"].size(); ++p) {
+      std::string w;
+      thesis = thesis || thesis_table(plant_group(r, p), w) != nullptr;
+    }
+    std::string md = fmt::format(
+        "# Sensitivity of the control law: {}\n\n"
+        "Made by `{}` ({}).\n\n"
+        "Thesis Chapter 5, Section 5.3: for an input x of u = f(y_r, ..., η, λ, θ̂, ρ̂, y), ũ_x = f(..., x + ε, ...) "
+        "is the law re-evaluated at the run's own (unperturbed) state with x shifted by ε, and "
+        "Dx(t) = |u(t) − ũ_x(t)| / max_t |u(t)| (Table 5.1). The run itself is never perturbed.\n\n"
+        "| setting | value |\n|---|---|\n"
+        "| plants (unknown θ) | {} |\n| known | {} |\n| filter gains k | {} |\n| ε | {} |\n"
+        "| integrator | {}, t_end = {} s, sample {} s |\n\n",
+        r["controller"].get<std::string>(), r["command"].get<std::string>(), r["tfsim"].get<std::string>(), plants,
+        coefs(r["known"]), numbers(r["k"]), g(r["eps"]), r["integrator"]["method"].get<std::string>(),
+        g(r["integrator"]["t_end"]), g(r["integrator"]["sample"]));
+    degrees_section(md, r);
+    nu_section(md, r, thesis);
+    for (std::size_t p = 0; p < r["plants"].size(); ++p) {
+      const json s = plant_group(r, p);
+      std::string which;
+      const thesis::MaxD* table = thesis_table(s, which);
+      md += fmt::format("# plant_{}: {}\n\n", p + 1, coefs(s["plant"]));
+      maxima_section(md, s, table, which);
+      fp_section(md, s);
+      summary_section(md, s);
+      figures_section(md, s);
+    }
+    return md;
+  }
   std::string which;
   const thesis::MaxD* table = thesis_table(r, which);
   std::string md = fmt::format(
@@ -436,7 +492,18 @@ void write_report(const std::string& dir_name, json r, bool plots) {
   r["figures"] = json::array();
   std::size_t with_kappa = 0;
   for (const auto& run : r["runs"]) with_kappa += run["kappa"].is_number();
-  if (plots && with_kappa >= 2 && with_kappa == r["runs"].size()) r["figures"] = plot_sweep(dir, r);
+  const bool sweep = plots && with_kappa == r["runs"].size();
+  if (several_plants(r)) {
+    // Figures against κ per plant, in OUT/plant_P/.
+    for (std::size_t p = 0; p < r["plants"].size(); ++p) {
+      const json s = plant_group(r, p);
+      if (!sweep || s["runs"].size() < 2) continue;
+      const std::string sub = fmt::format("plant_{}", p + 1);
+      for (const std::string& f : plot_sweep(dir / sub, s)) r["figures"].push_back(sub + "/" + f);
+    }
+  } else if (sweep && with_kappa >= 2) {
+    r["figures"] = plot_sweep(dir, r);
+  }
   for (const auto& [name, text] : {std::pair<const char*, std::string>{"report.json", r.dump(2) + "\n"},
                                    {"report.md", render_markdown(r)}}) {
     const fs::path tmp = dir / (std::string(name) + ".tmp");

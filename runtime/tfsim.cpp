@@ -40,7 +40,8 @@ namespace {
 struct Args {
   int n = 0, rho = 0;
   std::string known, name, header;
-  std::string plant, gains, k, init, perturb, reference = "step", disturbance;
+  std::vector<std::string> plants;  // --plant, once or several times
+  std::string gains, k, init, perturb, reference = "step", disturbance;
   bool trajectory_init = false, allow_nmp = false, no_plots = false, quiet = false;
   std::string integrator = "adaptive";
   double dt = 1e-3, rtol = 1e-9, atol = 1e-12, t_end = 20, sample = 0.01, bound = 1e6, tail_from = -1;
@@ -297,13 +298,22 @@ int run(const Args& a) {
     if (!a.perturb.empty()) throw BadInput("--report sensitivity analyses the unperturbed run; drop --perturb");
   }
   const Source src = controller_source(a);
-  const Plant plant = parse_plant(a.plant, src.n, src.m, src.known);
-  Poly B(plant.b.data(), plant.b.data() + plant.b.size());
-  if (!is_hurwitz(B)) {
-    if (!a.allow_nmp)
-      throw BadInput("--plant: B(s) is not Hurwitz; the design assumes a minimum-phase plant (--allow-nonminimum-phase to run anyway)");
-    std::fprintf(stderr, "tfsim: warning: B(s) is not Hurwitz; the design assumes a minimum-phase plant\n");
+  std::vector<Plant> plants;
+  for (const std::string& text : a.plants) {
+    const Plant plant = parse_plant(text, src.n, src.m, src.known);
+    Poly B(plant.b.data(), plant.b.data() + plant.b.size());
+    if (!is_hurwitz(B)) {
+      if (!a.allow_nmp)
+        throw BadInput("--plant: B(s) is not Hurwitz; the design assumes a minimum-phase plant (--allow-nonminimum-phase to run anyway)");
+      std::fprintf(stderr, "tfsim: warning: B(s) is not Hurwitz; the design assumes a minimum-phase plant\n");
+    }
+    plants.push_back(plant);
   }
+  // One symbolic analysis serves every plant of a report: ν depends on sgn(b_m).
+  for (const Plant& p : plants)
+    if (report && (p.b[0] > 0) != (plants[0].b[0] > 0))
+      throw BadInput("--plant: with --report sensitivity every plant must have the same sign of b_m");
+  const Plant& plant = plants[0];
   const Eigen::VectorXd k = a.k.empty() ? default_filter_gains(src.n) : parse_filter_gains(a.k, src.n);
   const auto gains = parse_gains(a.gains, k, src.n - src.m, static_cast<int>(src.unknown.size()));
 
@@ -344,18 +354,24 @@ int run(const Args& a) {
     const double n_samples = std::floor(a.t_end / a.sample + 0.5) + 1;
     setup.fp_stride = static_cast<std::size_t>(std::max(1.0, std::ceil(n_samples / 1001.0)));
   }
+  // One run per (plant, κ): OUT/[plant_P/][kappa_K/] (a level only when it has several entries).
   int status = 0;
   json runs = json::array();
-  for (const auto& [kappa, g] : gains) {
-    const std::string rel = gains.size() == 1 ? "." : fmt::format("kappa_{}", *kappa);
-    const fs::path dir = gains.size() == 1 ? fs::path(a.out) : fs::path(a.out) / rel;
-    json run = nullptr;
-    status = std::max(status, run_case(a, src, loaded, plant, g, kappa, dir, report ? &setup : nullptr, &run));
-    if (report) {
-      run["dir"] = rel;
-      runs.push_back(std::move(run));
+  for (std::size_t p = 0; p < plants.size(); ++p)
+    for (const auto& [kappa, g] : gains) {
+      fs::path rel_path;
+      if (plants.size() > 1) rel_path /= fmt::format("plant_{}", p + 1);
+      if (gains.size() > 1) rel_path /= fmt::format("kappa_{}", *kappa);
+      const std::string rel = rel_path.empty() ? "." : rel_path.string();
+      const fs::path dir = fs::path(a.out) / rel_path;
+      json run = nullptr;
+      status = std::max(status, run_case(a, src, loaded, plants[p], g, kappa, dir, report ? &setup : nullptr, &run));
+      if (report) {
+        run["dir"] = rel;
+        if (plants.size() > 1) run["plant_dir"] = fmt::format("plant_{}", p + 1);
+        runs.push_back(std::move(run));
+      }
     }
-  }
   if (report) {
     json r;
     r["tfsim"] = "tfsim " TFGEN_VERSION;
@@ -363,11 +379,16 @@ int run(const Args& a) {
     r["controller"] = loaded.controller.name;
     r["n"] = src.n, r["m"] = src.m, r["rho"] = src.n - src.m, r["q"] = static_cast<int>(src.unknown.size());
     const auto names = theta_names(src.n, src.m);
-    const Eigen::VectorXd th = plant.theta();
-    json pl = json::object(), known = json::object();
-    for (int i : src.unknown) pl[names[i]] = th[i];
+    json pls = json::array(), known = json::object();
+    for (const Plant& p : plants) {
+      const Eigen::VectorXd th = p.theta();
+      json pl = json::object();
+      for (int i : src.unknown) pl[names[i]] = th[i];
+      pls.push_back(pl);
+    }
     for (const auto& [i, v] : src.known) known[names[i]] = v;
-    r["plant"] = pl;
+    r["plant"] = pls.size() == 1 ? pls[0] : json(nullptr);  // null with several: see "plants"
+    r["plants"] = pls;
     r["known"] = known;
     r["k"] = vec_json(k);
     r["eps"] = a.eps;
@@ -410,7 +431,11 @@ int main(int argc, char** argv) {
   app.add_option("--known", a.known, "known coefficients, e.g. a0=0");
   app.add_option("--name", a.name, "controller name (default tf_n<n>_m<m>)");
   app.add_option("--header", a.header, "use this generated header (and its .json manifest) instead of generating");
-  app.add_option("--plant", a.plant, "true plant coefficients, e.g. b0=1,a2=1,a1=5 (all unknown ones)")->required();
+  app.add_option("--plant", a.plants,
+                 "true plant coefficients, e.g. b0=1,a2=1,a1=5 (all unknown ones); give it again for more plants "
+                 "(one run each, OUT/plant_1, ...)")
+      ->required()
+      ->allow_extra_args(false);
   app.add_option("--gains", a.gains,
                  "kappa=K[,K2...] (c=d=gamma=K, Gamma=K I; several: one run each), then c=, d=, gamma=, Gamma=, "
                  "c[i]=, d[i]=, Gamma[i][j]=");

@@ -122,6 +122,10 @@ command uses tfsim's default K(s) = (s + 4)³, k = (12, 48, 64):
     tfsim --n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --gains kappa=0.5,2 \\
           --t-end 4 --report sensitivity --eps 1e-7 --out DIR
 
+Both of the thesis's plants in one report (runs in DIR/plant_1, DIR/plant_2,
+tables, verdicts and figures per plant): give \`--plant\` twice, e.g.
+\`--plant b0=1,a2=1,a1=5 --plant b0=1,a2=1,a1=-1 --k 12.26,62.5,135\`.
+
 ## What is computed
 
 - **Dx(t)** (Section 5.3.1, Table 5.1). At every sample (0.01 s) of the

@@ -34,6 +34,7 @@
 #include <tuple>
 #include <sstream>
 #include <stdexcept>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -277,6 +278,54 @@ TEST_CASE("with the thesis's filter gains k = (12.26, 62.5, 135), Tables 5.1 and
       }
     }
   }
+}
+
+TEST_CASE("sensitivity report: the stable and the unstable plant in one report", "[runtime][sensitivity][plants]") {
+  // --plant twice: one run per (plant, κ) in OUT/plant_P/kappa_K, every run
+  // with its own plant in report.json, and per plant its Table 5.1/5.2-style
+  // maxima, verdicts and figures against κ in report.md.
+  const fs::path dir = fs::temp_directory_path() / ("tfgen_sensitivity_plants_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const TempDir guard{dir};
+  const std::string cmd = std::string("'") + TFGEN_TFSIM +
+                          "' --n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --plant b0=1,a2=1,a1=-1"
+                          " --k 12.26,62.5,135 --gains kappa=0.5,2 --t-end 1 --report sensitivity --eps 1e-7 --quiet"
+                          " --cache '" TFGEN_TEST_CACHE "' --out '" + dir.string() + "'";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const json r = read_json(dir / "report.json");
+  REQUIRE(r["plants"].size() == 2);
+  CHECK(r["plant"].is_null());
+  REQUIRE(r["runs"].size() == 4);
+  const char* dirs[] = {"plant_1/kappa_0.5", "plant_1/kappa_2", "plant_2/kappa_0.5", "plant_2/kappa_2"};
+  const double a1[] = {5, 5, -1, -1}, kappa[] = {0.5, 2, 0.5, 2};
+  for (int i = 0; i < 4; ++i) {
+    const json& run = r["runs"][i];
+    INFO(dirs[i]);
+    CHECK(run["dir"] == dirs[i]);
+    CHECK(run["plant"]["a1"] == a1[i]);
+    CHECK(run["kappa"] == kappa[i]);
+    CHECK(fs::exists(dir / dirs[i] / "sensitivity.csv"));
+    CHECK(run["max_D"]["eta[1]"].get<double>() > 0);
+  }
+  // The two plants differ (Tables 5.1 and 5.2 are not the same numbers).
+  CHECK(r["runs"][0]["max_D"]["eta[1]"] != r["runs"][2]["max_D"]["eta[1]"]);
+  for (const char* f : {"plant_1/max_D_kappa.png", "plant_2/fp_error_kappa.png"}) {
+    INFO(f);
+    CHECK(std::find(r["figures"].begin(), r["figures"].end(), json(f)) != r["figures"].end());
+    CHECK(fs::file_size(dir / f) > 1000);
+  }
+  const std::string md = read_text(dir / "report.md");
+  CHECK(md.find("# plant_1: b0 = 1, a2 = 1, a1 = 5") != std::string::npos);
+  CHECK(md.find("# plant_2: b0 = 1, a2 = 1, a1 = -1") != std::string::npos);
+  CHECK(md.find("| thesis Table 5.1 (t ∈ [0, 4]), κ = 0.5 |") != std::string::npos);
+  CHECK(md.find("| thesis Table 5.2 (t ∈ [0, 4]), κ = 0.5 |") != std::string::npos);
+  CHECK(md.find("](plant_2/kappa_2/sensitivity.png)") != std::string::npos);
+  // One analysis for all plants needs one sign of b_m.
+  const std::string bad = std::string("'") + TFGEN_TFSIM +
+                          "' --n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --plant b0=-1,a2=1,a1=5 --t-end 0.1"
+                          " --report sensitivity --no-plots --quiet --cache '" TFGEN_TEST_CACHE "' --out '" +
+                          (dir / "bad").string() + "' 2>/dev/null";
+  CHECK(WEXITSTATUS(std::system(bad.c_str())) == 2);
 }
 
 TEST_CASE("sensitivity report: one verdict per kappa from both criteria", "[runtime][sensitivity][verdict]") {
