@@ -398,6 +398,22 @@ plot 'kappa_sweep.csv' using 1:(column('err')) with linespoints lt 1 lw 2 title 
 
 
 
+// Title, provenance and the setting table.
+std::string header(const json& r, const char* plant_label, const std::string& plant_text) {
+  return fmt::format(
+      "# Sensitivity of the control law: {}\n\n"
+      "Made by `{}` ({}).\n\n"
+      "Thesis Chapter 5, Section 5.3: for an input x of u = f(y_r, ..., η, λ, θ̂, ρ̂, y), ũ_x = f(..., x + ε, ...) "
+      "is the law re-evaluated at the run's own (unperturbed) state with x shifted by ε, and "
+      "Dx(t) = |u(t) − ũ_x(t)| / max_t |u(t)| (Table 5.1). The run itself is never perturbed.\n\n"
+      "| setting | value |\n|---|---|\n"
+      "| {} | {} |\n| known | {} |\n| filter gains k | {} |\n| ε | {} |\n"
+      "| integrator | {}, t_end = {} s, sample {} s |\n\n",
+      r["controller"].get<std::string>(), r["command"].get<std::string>(), r["tfsim"].get<std::string>(), plant_label,
+      plant_text, coefs(r["known"]), numbers(r["k"]), g(r["eps"]), r["integrator"]["method"].get<std::string>(),
+      g(r["integrator"]["t_end"]), g(r["integrator"]["sample"]));
+}
+
 // The runs of the p-th plant of a report with several (--plant given more
 // than once), as a report of their own.
 json plant_group(const json& r, std::size_t p) {
@@ -429,18 +445,7 @@ std::string render_markdown(const json& r) {
       std::string w;
       thesis = thesis || thesis_table(plant_group(r, p), w) != nullptr;
     }
-    std::string md = fmt::format(
-        "# Sensitivity of the control law: {}\n\n"
-        "Made by `{}` ({}).\n\n"
-        "Thesis Chapter 5, Section 5.3: for an input x of u = f(y_r, ..., η, λ, θ̂, ρ̂, y), ũ_x = f(..., x + ε, ...) "
-        "is the law re-evaluated at the run's own (unperturbed) state with x shifted by ε, and "
-        "Dx(t) = |u(t) − ũ_x(t)| / max_t |u(t)| (Table 5.1). The run itself is never perturbed.\n\n"
-        "| setting | value |\n|---|---|\n"
-        "| plants (unknown θ) | {} |\n| known | {} |\n| filter gains k | {} |\n| ε | {} |\n"
-        "| integrator | {}, t_end = {} s, sample {} s |\n\n",
-        r["controller"].get<std::string>(), r["command"].get<std::string>(), r["tfsim"].get<std::string>(), plants,
-        coefs(r["known"]), numbers(r["k"]), g(r["eps"]), r["integrator"]["method"].get<std::string>(),
-        g(r["integrator"]["t_end"]), g(r["integrator"]["sample"]));
+    std::string md = header(r, "plants (unknown θ)", plants);
     degrees_section(md, r);
     nu_section(md, r, thesis);
     for (std::size_t p = 0; p < r["plants"].size(); ++p) {
@@ -457,18 +462,7 @@ std::string render_markdown(const json& r) {
   }
   std::string which;
   const thesis::MaxD* table = thesis_table(r, which);
-  std::string md = fmt::format(
-      "# Sensitivity of the control law: {}\n\n"
-      "Made by `{}` ({}).\n\n"
-      "Thesis Chapter 5, Section 5.3: for an input x of u = f(y_r, ..., η, λ, θ̂, ρ̂, y), ũ_x = f(..., x + ε, ...) "
-      "is the law re-evaluated at the run's own (unperturbed) state with x shifted by ε, and "
-      "Dx(t) = |u(t) − ũ_x(t)| / max_t |u(t)| (Table 5.1). The run itself is never perturbed.\n\n"
-      "| setting | value |\n|---|---|\n"
-      "| plant (unknown θ) | {} |\n| known | {} |\n| filter gains k | {} |\n| ε | {} |\n"
-      "| integrator | {}, t_end = {} s, sample {} s |\n\n",
-      r["controller"].get<std::string>(), r["command"].get<std::string>(), r["tfsim"].get<std::string>(), coefs(r["plant"]),
-      coefs(r["known"]), numbers(r["k"]), g(r["eps"]), r["integrator"]["method"].get<std::string>(),
-      g(r["integrator"]["t_end"]), g(r["integrator"]["sample"]));
+  std::string md = header(r, "plant (unknown θ)", coefs(r["plant"]));
   degrees_section(md, r);
   nu_section(md, r, table != nullptr);
   maxima_section(md, r, table, which);
