@@ -85,19 +85,29 @@ struct TempDir {
   }
 };
 
+// `tfsim ARGS --report sensitivity --eps 1e-7 --quiet` into a fresh DIR
+// with the tests' compile cache; returns tfsim's exit status.
+int tfsim_report(const fs::path& dir, const std::string& args) {
+  fs::remove_all(dir);
+  const std::string cmd = std::string("'") + TFGEN_TFSIM + "' " + args +
+                          " --report sensitivity --eps 1e-7 --quiet --cache '" TFGEN_TEST_CACHE "' --out '" +
+                          dir.string() + "' 2>/dev/null";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// A report made once per test process (tag names its directory).
+fs::path cached_report(const std::string& tag, const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / ("tfgen_sensitivity_test_" + tag + std::to_string(::getpid()));
+  if (tfsim_report(dir, args) != 0) throw std::runtime_error("failed: tfsim " + args);
+  return dir;
+}
+
 // The command, run once per test process; figures off
 // (tests/tfsim_cli.sh checks them).
 fs::path run_report() {
-  static const TempDir out{[] {
-    const fs::path dir = fs::temp_directory_path() / ("tfgen_sensitivity_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    const std::string cmd = std::string("'") + TFGEN_TFSIM +
-                            "' --n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --gains kappa=0.5,2 --t-end 4"
-                            " --report sensitivity --eps 1e-7 --no-plots --quiet --cache '" TFGEN_TEST_CACHE "' --out '" +
-                            dir.string() + "'";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("failed: " + cmd);
-    return dir;
-  }()};
+  static const TempDir out{cached_report(
+      "", "--n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --gains kappa=0.5,2 --t-end 4 --no-plots")};
   return out.path;
 }
 
@@ -105,16 +115,8 @@ fs::path run_report() {
 // κ = 0.5 only: no input passes the 1 % limit (docs/sensitivity.md), the
 // one safe κ of the docs' runs.
 fs::path run_report_k331() {
-  static const TempDir out{[] {
-    const fs::path dir = fs::temp_directory_path() / ("tfgen_sensitivity_test_k331_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    const std::string cmd = std::string("'") + TFGEN_TFSIM +
-                            "' --n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --k 3,3,1 --gains kappa=0.5 --t-end 4"
-                            " --report sensitivity --eps 1e-7 --no-plots --quiet --cache '" TFGEN_TEST_CACHE "' --out '" +
-                            dir.string() + "'";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("failed: " + cmd);
-    return dir;
-  }()};
+  static const TempDir out{cached_report(
+      "k331_", "--n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --k 3,3,1 --gains kappa=0.5 --t-end 4 --no-plots")};
   return out.path;
 }
 
@@ -285,13 +287,9 @@ TEST_CASE("sensitivity report: the stable and the unstable plant in one report",
   // with its own plant in report.json, and per plant its Table 5.1/5.2-style
   // maxima, verdicts and figures against κ in report.md.
   const fs::path dir = fs::temp_directory_path() / ("tfgen_sensitivity_plants_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
   const TempDir guard{dir};
-  const std::string cmd = std::string("'") + TFGEN_TFSIM +
-                          "' --n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --plant b0=1,a2=1,a1=-1"
-                          " --k 12.26,62.5,135 --gains kappa=0.5,2 --t-end 1 --report sensitivity --eps 1e-7 --quiet"
-                          " --cache '" TFGEN_TEST_CACHE "' --out '" + dir.string() + "'";
-  REQUIRE(std::system(cmd.c_str()) == 0);
+  REQUIRE(tfsim_report(dir, "--n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --plant b0=1,a2=1,a1=-1"
+                            " --k 12.26,62.5,135 --gains kappa=0.5,2 --t-end 1") == 0);
   const json r = read_json(dir / "report.json");
   REQUIRE(r["plants"].size() == 2);
   CHECK(r["plant"].is_null());
@@ -321,11 +319,8 @@ TEST_CASE("sensitivity report: the stable and the unstable plant in one report",
   CHECK(md.find("| thesis Table 5.2 (t ∈ [0, 4]), κ = 0.5 |") != std::string::npos);
   CHECK(md.find("](plant_2/kappa_2/sensitivity.png)") != std::string::npos);
   // One analysis for all plants needs one sign of b_m.
-  const std::string bad = std::string("'") + TFGEN_TFSIM +
-                          "' --n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --plant b0=-1,a2=1,a1=5 --t-end 0.1"
-                          " --report sensitivity --no-plots --quiet --cache '" TFGEN_TEST_CACHE "' --out '" +
-                          (dir / "bad").string() + "' 2>/dev/null";
-  CHECK(WEXITSTATUS(std::system(bad.c_str())) == 2);
+  CHECK(tfsim_report(dir / "bad", "--n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --plant b0=-1,a2=1,a1=5"
+                                  " --t-end 0.1 --no-plots") == 2);
 }
 
 TEST_CASE("sensitivity report: one verdict per kappa from both criteria", "[runtime][sensitivity][verdict]") {
