@@ -143,13 +143,12 @@ void write_json_atomically(const fs::path& path, const json& j) {
 // One simulation into `dir`; returns the exit status. With `rep`, also the
 // sensitivity report's part of the run (report_run.hpp) into *rep_run.
 int run_case(const Args& a, const Source& src, const LoadResult& loaded, const Plant& plant, const Gains& gains,
-             std::optional<double> kappa, const fs::path& dir, const ReportSetup* rep = nullptr,
-             json* rep_run = nullptr) {
+             const Perturbation& perturb, std::optional<double> kappa, const fs::path& dir,
+             const ReportSetup* rep = nullptr, json* rep_run = nullptr) {
   fs::create_directories(dir);
   const int rho = src.n - src.m;
   Reference ref;
   ref.D = thesis_reference_filter(rho, a.ref_xi, a.ref_omega);
-  if (!is_hurwitz(ref.D)) throw BadInput("the reference filter is not stable (--ref-xi, --ref-omega)");
   try {
     ref.r = parse_signal(a.reference);
   } catch (const std::exception& e) {
@@ -164,7 +163,7 @@ int run_case(const Args& a, const Source& src, const LoadResult& loaded, const P
       throw BadInput(std::string("--disturbance: ") + e.what());
     }
   }
-  ClosedLoop loop(loaded.controller, pl, src.unknown, gains, ref, parse_perturb(a.perturb, loaded.controller, a.seed));
+  ClosedLoop loop(loaded.controller, pl, src.unknown, gains, ref, perturb);
   std::vector<double> s = loop.default_state();
   apply_init(a.init, loop, s);
   if (a.trajectory_init) {
@@ -288,9 +287,6 @@ int run(const Args& a) {
     throw BadInput("--tail-from must lie in [0, --t-end]");
   if (!(a.ref_xi > 0) || !std::isfinite(a.ref_xi) || !(a.ref_omega > 0) || !std::isfinite(a.ref_omega))
     throw BadInput("--ref-xi and --ref-omega must be finite and > 0 (the reference filter must be stable)");
-  if (a.perturb.find(":random") != std::string::npos && a.integrator != "rk4")
-    throw BadInput("--perturb ...:random draws fresh noise at every evaluation, which defeats the adaptive step "
-                   "control: give --integrator rk4 (and a --dt)");
   const bool report = !a.report.empty();
   if (report) {
     if (a.report != "sensitivity") throw BadInput("--report: the only report is 'sensitivity'");
@@ -330,6 +326,10 @@ int run(const Args& a) {
   if (!a.quiet)
     std::printf("controller %s: %s (%s)\n", loaded.controller.name.c_str(), loaded.so_path.c_str(),
                 loaded.cache_hit ? "cached" : fmt::format("compiled in {:.2f} s", loaded.compile_seconds).c_str());
+  const Perturbation perturb = parse_perturb(a.perturb, loaded.controller, a.seed);
+  if (perturb.random && a.integrator != "rk4")
+    throw BadInput("--perturb ...:random draws fresh noise at every evaluation, which defeats the adaptive step "
+                   "control: give --integrator rk4 (and a --dt)");
   // The sensitivity report's shared part: the high-precision law and the
   // symbolic analysis, once for every κ.
   std::unique_ptr<HighPrecisionLaw> exact;
@@ -365,7 +365,7 @@ int run(const Args& a) {
       const std::string rel = rel_path.empty() ? "." : rel_path.string();
       const fs::path dir = fs::path(a.out) / rel_path;
       json run = nullptr;
-      status = std::max(status, run_case(a, src, loaded, plants[p], g, kappa, dir, report ? &setup : nullptr, &run));
+      status = std::max(status, run_case(a, src, loaded, plants[p], g, perturb, kappa, dir, report ? &setup : nullptr, &run));
       if (report) {
         run["dir"] = rel;
         if (plants.size() > 1) run["plant_dir"] = fmt::format("plant_{}", p + 1);
