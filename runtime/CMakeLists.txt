@@ -14,6 +14,7 @@ add_subdirectory(sim)
 add_subdirectory(tfloop)
 add_subdirectory(report)
 add_subdirectory(building)
+add_subdirectory(state)
 add_subdirectory(cli)
 
 # The closed-loop runtime as one library (the installed component `runtime`).

@@ -13,3 +13,10 @@ target_link_libraries(tfbuild PRIVATE tfgen_building_cli)
 target_compile_options(tfbuild PRIVATE -Wall -Wextra)
 # Where the docs and scripts find them: build/runtime/tfsim, build/runtime/tfbuild.
 set_target_properties(tfsim tfbuild PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/runtime)
+
+# `tfsim state`: the Part II closed loops; it generates the plant (tfgen_convex).
+add_library(tfgen_state_cli STATIC state_cli.cpp)
+target_link_libraries(tfgen_state_cli PUBLIC tfgen_state tfgen_convex CLI11::CLI11)
+target_include_directories(tfgen_state_cli PRIVATE ${PROJECT_SOURCE_DIR}/runtime)
+target_compile_options(tfgen_state_cli PRIVATE -Wall -Wextra)
+target_link_libraries(tfsim PRIVATE tfgen_state_cli)

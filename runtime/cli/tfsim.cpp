@@ -6,6 +6,7 @@
 // tfloop/ (the runs), report/ (--report sensitivity), building/ (`tfsim
 // building`); this file is the command line.
 #include "cli/building_cli.hpp"
+#include "cli/state_cli.hpp"
 #include "report/session.hpp"
 #include "sim/parse.hpp"
 #include "tfloop/case.hpp"
@@ -172,8 +173,11 @@ int run(const Args& a) {
 int main(int argc, char** argv) {
   // `tfsim building ...`: the base-isolated building of Chapter 4 (docs/building.md).
   if (argc > 1 && std::string(argv[1]) == "building") return tfgen::rt::building_main(argc - 1, argv + 1);
+  // `tfsim state FILE ...`: the Part II closed loops (docs/convex.md).
+  if (argc > 1 && std::string(argv[1]) == "state") return tfgen::rt::state_main(argc - 1, argv + 1);
   CLI::App app{"tfsim: simulate a tuning-functions adaptive controller in closed loop (docs/runtime.md).\n"
-               "`tfsim building --help`: the base-isolated building of Chapter 4 (docs/building.md).",
+               "`tfsim building --help`: the base-isolated building of Chapter 4 (docs/building.md).\n"
+               "`tfsim state --help`: the closed loops of Part II, convex synthesis (docs/convex.md).",
                "tfsim"};
   Args a;
   app.add_option("--n", a.n, "plant order n (generates the controller)");

@@ -1,0 +1,360 @@
+// tfsim state: options, their rules, the plant generated from the problem
+// file (codegen/convex/plant), both evals compiled through the cache, and
+// the calls into runtime/state.
+#include "cli/state_cli.hpp"
+
+#include "convex/plant.hpp"
+#include "convex/problem.hpp"
+#include "emit/numbers.hpp"
+#include "emit/write.hpp"
+#include "sim/compile.hpp"
+#include "sim/csv_writer.hpp"
+#include "sim/manifest.hpp"
+#include "sim/parse.hpp"
+#include "sim/progress.hpp"
+#include "state/study.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+namespace tfgen::rt {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using state::RunSettings;
+using state::Study;
+
+struct Args {
+  std::string problem, controller, out, integrator = "adaptive", portrait, basin, cache, cxx;
+  std::vector<std::string> x0, param;
+  double t_end = 0, dt = 1e-3, rtol = 1e-9, atol = 1e-12, sample = 0.01, bound = 1e6, tol = 1e-3;
+  int per_side = 8, threads = 0;
+  long long samples = 1000;
+  std::uint64_t seed = 1;
+  bool no_plots = false, quiet = false;
+};
+
+// "NAME=LO:HI,..." over the states: (index, lo, hi) in the order given.
+std::vector<std::tuple<int, double, double>> ranges(const std::string& text, const std::vector<std::string>& states,
+                                                    const std::string& what) {
+  std::vector<std::tuple<int, double, double>> out;
+  for (const std::string& item : split(text, ',')) {
+    const auto [name, range] = key_value(item, what);
+    const auto lohi = split(range, ':');
+    if (lohi.size() != 2) throw BadInput(fmt::format("{}: '{}' is not NAME=LO:HI", what, item));
+    const auto it = std::find(states.begin(), states.end(), name);
+    if (it == states.end()) throw BadInput(fmt::format("{}: no state '{}' ({})", what, name, fmt::join(states, ", ")));
+    const double lo = parse_number(lohi[0], what), hi = parse_number(lohi[1], what);
+    if (!(lo < hi)) throw BadInput(fmt::format("{}: '{}' is empty (LO must be below HI)", what, item));
+    out.emplace_back(static_cast<int>(it - states.begin()), lo, hi);
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> initial_states(const Args& a, const convex::Problem& pr) {
+  std::vector<std::vector<double>> x0;
+  for (const std::string& group : a.x0)
+    for (const std::string& one : split(group, ';')) {
+      std::vector<double> x;
+      for (const std::string& v : split(one, ',')) x.push_back(parse_number(v, "--x0"));
+      if (x.size() != pr.n())
+        throw BadInput(fmt::format("--x0 '{}': {} values for {} states ({})", one, x.size(), pr.n(), fmt::join(pr.states, ", ")));
+      x0.push_back(x);
+    }
+  if (!a.x0.empty() || !pr.raw.contains("simulate")) return x0;
+  for (const auto& x : pr.raw.at("simulate").value("x0", json::array())) x0.push_back(x.get<std::vector<double>>());
+  return x0;
+}
+
+// One list of values per parameter (--param, else the box's lower end, centre and upper end);
+// the runs take every combination. Values outside the box are run, with a warning.
+std::vector<std::vector<double>> parameter_values(const Args& a, const convex::Problem& pr, Study& st) {
+  std::vector<std::vector<double>> lists(pr.q());
+  for (std::size_t k = 0; k < pr.q(); ++k) {
+    const double lo = cln::double_approx(pr.parameters[k].lo), hi = cln::double_approx(pr.parameters[k].hi);
+    lists[k] = {lo, (lo + hi) / 2, hi};
+  }
+  for (const std::string& item : a.param) {
+    const auto [name, values] = key_value(item, "--param");
+    std::size_t k = 0;
+    while (k < pr.q() && pr.parameters[k].name != name) ++k;
+    if (k == pr.q()) throw BadInput(fmt::format("--param: problem {} has no parameter '{}'", pr.name, name));
+    lists[k].clear();
+    for (const std::string& v : split(values, ',')) {
+      const double x = parse_number(v, "--param " + name);
+      const double lo = cln::double_approx(pr.parameters[k].lo), hi = cln::double_approx(pr.parameters[k].hi);
+      if (x < lo || x > hi)
+        st.warnings.push_back(fmt::format("{} = {} is outside [{}, {}]: no certificate covers it", name, v, lo, hi));
+      lists[k].push_back(x);
+    }
+  }
+  std::vector<std::vector<double>> combos{{}};
+  for (const auto& l : lists) {
+    std::vector<std::vector<double>> next;
+    for (const auto& c : combos)
+      for (double v : l) next.push_back(c), next.back().push_back(v);
+    combos = next;
+  }
+  return combos;
+}
+
+state::Problem runtime_problem(const convex::Problem& pr) {
+  state::Problem p{pr.name, pr.states, pr.inputs, {}};
+  for (const auto& q : pr.parameters)
+    p.parameters.push_back({q.name, cln::double_approx(q.lo), cln::double_approx(q.hi)});
+  return p;
+}
+
+RunSettings run_settings(const Args& a, const convex::Problem& pr) {
+  RunSettings rs;
+  rs.integ.method = a.integrator == "rk4" ? Method::RK4 : Method::Adaptive;
+  rs.integ.t_end = a.t_end > 0 ? a.t_end : pr.raw.contains("simulate") ? pr.raw["simulate"].value("t_end", 20.0) : 20.0;
+  rs.integ.dt = a.dt, rs.integ.rtol = a.rtol, rs.integ.atol = a.atol, rs.integ.sample = a.sample;
+  rs.bound = a.bound, rs.tol = a.tol;
+  return rs;
+}
+
+nlohmann::ordered_json settings_json(const Args& a, const RunSettings& rs, int threads) {
+  nlohmann::ordered_json j;
+  j["integrator"] = method_name(rs.integ.method);
+  j["t_end"] = rs.integ.t_end, j["sample"] = rs.integ.sample;
+  if (rs.integ.method == Method::RK4) j["dt"] = rs.integ.dt;
+  else j["rtol"] = rs.integ.rtol, j["atol"] = rs.integ.atol;
+  j["bound"] = rs.bound, j["tol"] = rs.tol;
+  if (!a.portrait.empty()) j["portrait"] = a.portrait, j["portrait_points_per_side"] = a.per_side;
+  if (!a.basin.empty()) j["basin"] = a.basin, j["samples"] = a.samples, j["seed"] = a.seed;
+  (void)threads;  // the results do not depend on it; it is not part of the report
+  return j;
+}
+
+// The plant generated from the problem file and the controller, both compiled through the cache.
+state::System load_system(const Args& a, const convex::Problem& pr, const fs::path& out, std::string& controller) {
+  json man;
+  if (!a.controller.empty()) man = read_manifest(a.controller);
+  convex::PlantCode pc;
+  try {
+    pc = convex::plant_code(pr, man);
+  } catch (const InputError& e) {
+    throw BadInput(e.what());
+  }
+  write_atomically((out / "plant").string(), {{pc.name + ".hpp", pc.header}});
+  CompileOptions co;
+  co.cache_dir = a.cache, co.cxx = a.cxx;
+  Controller plant = load_controller((out / "plant" / (pc.name + ".hpp")).string(), co).controller;
+  std::optional<Controller> ctl;
+  controller = "none (the system has no inputs)";
+  if (!a.controller.empty()) {
+    ctl = load_controller(a.controller, co).controller;
+    const json cert = man.value("certificate", json::object());
+    controller = fmt::format("{} ({}, certificate {}) from {}", ctl->name, man.value("kind", std::string("?")),
+                             cert.value("certified", std::string("none")), a.controller);
+  }
+  return state::System(runtime_problem(pr), plant, ctl);
+}
+
+std::string csv_header(const state::System& sys) {
+  std::vector<std::string> c{"t"};
+  c.insert(c.end(), sys.problem().states.begin(), sys.problem().states.end());
+  c.insert(c.end(), sys.problem().inputs.begin(), sys.problem().inputs.end());
+  c.insert(c.end(), sys.certificate().begin(), sys.certificate().end());
+  return fmt::format("{}", fmt::join(c, ","));
+}
+
+void trajectories(Study& st, const std::vector<std::vector<double>>& x0s, const std::vector<std::vector<double>>& ps,
+                  const RunSettings& rs, const fs::path& out, bool quiet) {
+  const state::System& sys = *st.system;
+  const int n = sys.n(), m = sys.m(), c = static_cast<int>(sys.certificate().size());
+  for (const auto& p : ps)
+    for (const auto& x0 : x0s) {
+      state::TrajectoryRun r{fmt::format("run_{:02}", st.runs.size() + 1), x0, p, {}};
+      fs::create_directories(out / r.id);
+      Progress progress(!quiet && progress_terminal(), (out / r.id).string(), rs.integ.t_end);
+      RunSettings s = rs;
+      s.integ.progress = [&](double t, long long steps, double h) { progress(t, steps, h); };
+      CsvWriter csv((out / r.id / "trajectory.csv").string(), split(csv_header(sys), ','));
+      r.stats = state::run(sys, x0, p, s, [&](double t, const double* x, const double* u, const double* cert) {
+        csv.add(t), csv.add(x, static_cast<std::size_t>(n)), csv.add(u, static_cast<std::size_t>(m));
+        csv.add(cert, static_cast<std::size_t>(c));
+        csv.end_row();
+      });
+      st.runs.push_back(r);
+    }
+}
+
+void portraits(Study& st, const std::vector<std::vector<double>>& ps, const RunSettings& rs, int per_side) {
+  const state::System& sys = *st.system;
+  const int i = st.plane.i, j = st.plane.j;
+  for (const auto& p : ps) {
+    state::PortraitRun pr{p, fmt::format("{},{}\n", sys.problem().states[i], sys.problem().states[j]), {}, {}, {}};
+    pr.starts = state::boundary_points(st.plane, per_side);
+    RunSettings s = rs;
+    s.stop_when_converged = true;
+    for (const auto& x0 : pr.starts) {
+      pr.stats.push_back(state::run(sys, x0, p, s, [&](double, const double* x, const double*, const double*) {
+        pr.data += fmt::format("{},{}\n", x[i], x[j]);
+      }));
+      pr.data += "\n";  // gnuplot: the next trajectory
+    }
+    pr.equilibria = state::equilibria(sys, p, st.plane);
+    st.portraits.push_back(std::move(pr));
+  }
+}
+
+void basins(Study& st, const std::vector<std::vector<double>>& ps, const RunSettings& rs, int threads, bool quiet) {
+  const state::System& sys = *st.system;
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    Progress progress(!quiet && progress_terminal(), fmt::format("basin {} of {}", k + 1, ps.size()), rs.integ.t_end);
+    state::BasinRun b{ps[k], {}, state::basin(sys, ps[k], st.box, st.samples, st.seed, rs, threads, [&](long long d) {
+                        progress.items(d, st.samples, "trajectories");
+                      })};
+    b.data = "sample,outcome";
+    for (const auto& x : sys.problem().states) b.data += "," + x;
+    b.data += ",t_converge,final_norm\n";
+    for (std::size_t s = 0; s < b.result.samples.size(); ++s) {
+      const auto& smp = b.result.samples[s];
+      b.data += fmt::format("{},{},{},{},{}\n", s, static_cast<int>(smp.stats.outcome), fmt::join(smp.x0, ","),
+                            std::isnan(smp.stats.t_converge) ? -1.0 : smp.stats.t_converge, smp.stats.final_norm);
+    }
+    st.basins.push_back(std::move(b));
+  }
+}
+
+// summary.json, report.md, the data of the figures, then the figures.
+void write_study(const Study& st, const fs::path& out, bool no_plots) {
+  std::vector<std::pair<std::string, std::string>> files;
+  for (std::size_t k = 0; k < st.portraits.size(); ++k) {
+    files.emplace_back(fmt::format("portrait_{:02}.csv", k + 1), st.portraits[k].data);
+    std::string eq = st.system->problem().states[st.plane.i] + "," + st.system->problem().states[st.plane.j] + "\n";
+    for (const auto& e : st.portraits[k].equilibria) eq += fmt::format("{},{}\n", e.x[st.plane.i], e.x[st.plane.j]);
+    files.emplace_back(fmt::format("equilibria_{:02}.csv", k + 1), eq);
+  }
+  for (std::size_t k = 0; k < st.basins.size(); ++k) files.emplace_back(fmt::format("basin_{:02}.csv", k + 1), st.basins[k].data);
+  auto flush = [&] {
+    std::vector<OutputFile> of;
+    for (const auto& [name, text] : files) of.push_back({name, text});
+    write_atomically(out.string(), of);
+    files.clear();
+  };
+  flush();  // the figures read these
+  std::vector<std::string> figs;
+  std::string why_not = "--no-plots";
+  if (!no_plots) figs = state::figures(st, out.string(), why_not);
+  Study annotated = st;
+  if (!why_not.empty() && !no_plots) annotated.warnings.push_back("no figures: " + why_not);
+  files.emplace_back("summary.json", state::summary(annotated).dump(2) + "\n");
+  files.emplace_back("report.md", state::report_markdown(annotated, figs));
+  flush();
+}
+
+int run(const Args& a, const std::string& command) {
+  convex::Problem pr;
+  try {
+    pr = convex::read_problem(a.problem);
+  } catch (const InputError& e) {
+    throw BadInput(e.what());
+  }
+  const fs::path out = a.out;
+  Study st;
+  st.command = command, st.problem_file = a.problem;
+  const auto x0s = initial_states(a, pr);
+  const auto ps = parameter_values(a, pr, st);
+  if (x0s.empty() && a.portrait.empty() && a.basin.empty())
+    throw BadInput("give --x0, --portrait or --basin (the problem file has no simulate.x0)");
+  st.plane.base = st.box.base = a.x0.empty() ? std::vector<double>(pr.n(), 0.0) : x0s.front();
+  if (!a.portrait.empty()) {
+    const auto r = ranges(a.portrait, pr.states, "--portrait");
+    if (r.size() != 2) throw BadInput("--portrait: give the ranges of exactly two states, e.g. x1=-6:6,x2=-6:6");
+    std::tie(st.plane.i, st.plane.lo_i, st.plane.hi_i) = r[0];
+    std::tie(st.plane.j, st.plane.lo_j, st.plane.hi_j) = r[1];
+    st.has_plane_box = true;
+  }
+  if (!a.basin.empty()) {
+    for (const auto& [i, lo, hi] : ranges(a.basin, pr.states, "--basin"))
+      st.box.index.push_back(i), st.box.lo.push_back(lo), st.box.hi.push_back(hi);
+    if (a.samples < 1) throw BadInput("--samples must be at least 1");
+  }
+  st.samples = a.samples, st.seed = a.seed;
+  for (const auto& w : st.warnings) std::fprintf(stderr, "tfsim state: warning: %s\n", w.c_str());
+
+  fs::create_directories(out);
+  std::string controller;
+  state::System sys = load_system(a, pr, out, controller);
+  st.system = &sys, st.controller = controller;
+  const RunSettings rs = run_settings(a, pr);
+  const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  st.settings = settings_json(a, rs, threads);
+  if (!a.portrait.empty() || a.basin.empty()) trajectories(st, x0s, ps, rs, out, a.quiet);
+  if (!a.portrait.empty()) portraits(st, ps, rs, a.per_side);
+  if (!a.basin.empty()) basins(st, ps, rs, threads, a.quiet);
+  write_study(st, out, a.no_plots);
+  if (!a.quiet) {
+    for (const auto& r : st.runs)
+      std::printf("%s: %s, final |x| = %.3g, max |u| = %.3g\n", r.id.c_str(), state::outcome_name(r.stats.outcome),
+                  r.stats.final_norm, r.stats.max_u);
+    for (const auto& b : st.basins)
+      std::printf("basin: %lld of %zu converged, %lld diverged, %lld slow\n", b.result.converged,
+                  b.result.samples.size(), b.result.diverged, b.result.slow);
+    std::printf("wrote %s/summary.json and %s/report.md\n", out.c_str(), out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int state_main(int argc, char** argv) {
+  CLI::App app{"tfsim state: simulate a Part II closed loop x' = f + g u(x) (docs/convex.md)", "tfsim state"};
+  Args a;
+  app.add_option("problem", a.problem, "the problem file (examples/convex/*.json)")->required();
+  app.add_option("--controller", a.controller, "the synthesised controller NAME.hpp (tfgen lmi|sos), its NAME.json beside it");
+  app.add_option("--x0", a.x0, "initial state(s): 1,0 or 1,0;5,-5 (default: the file's simulate.x0)");
+  app.add_option("--param", a.param, "NAME=V1,V2,...: one run per value (default: the box's ends and centre)");
+  app.add_option("--t-end", a.t_end, "simulated time in s (default: the file's simulate.t_end, else 20)");
+  app.add_option("--integrator", a.integrator, "adaptive (default, Dormand-Prince 5(4)) or rk4")
+      ->check(CLI::IsMember({"adaptive", "rk4"}));
+  app.add_option("--dt", a.dt, "RK4 step; first step of the adaptive method (default 1e-3)");
+  app.add_option("--rtol", a.rtol, "adaptive: relative tolerance (default 1e-9)");
+  app.add_option("--atol", a.atol, "adaptive: absolute tolerance (default 1e-12)");
+  app.add_option("--sample", a.sample, "output interval in s (default 0.01)");
+  app.add_option("--bound", a.bound, "|x| above this: diverged (default 1e6)");
+  app.add_option("--tol", a.tol, "|x| below this: converged (default 1e-3)");
+  app.add_option("--portrait", a.portrait, "X=LO:HI,Y=LO:HI: trajectories from the boundary of this box, and the equilibria");
+  app.add_option("--portrait-points", a.per_side, "initial states per side of the portrait's box (default 8)");
+  app.add_option("--basin", a.basin, "X=LO:HI,...: Monte Carlo over initial states in this box (other states: --x0 or 0)");
+  app.add_option("--samples", a.samples, "basin: initial states per parameter value (default 1000)");
+  app.add_option("--seed", a.seed, "basin: seed of the draws (default 1)");
+  app.add_option("--threads", a.threads, "basin: threads (default: every core)");
+  app.add_flag("--no-plots", a.no_plots, "skip the PNG figures");
+  app.add_flag("--quiet", a.quiet, "print nothing on success");
+  app.add_option("--out", a.out, "output directory")->required();
+  app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR, $XDG_CACHE_HOME/tfgen or ~/.cache/tfgen)");
+  app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    if (const auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
+    std::fprintf(stderr, "tfsim state: error: %s\n", msg.c_str());
+    return 2;
+  }
+  try {
+    return run(a, command_line("tfsim state", argc, argv));
+  } catch (const BadInput& e) {
+    std::fprintf(stderr, "tfsim state: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tfsim state: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace tfgen::rt

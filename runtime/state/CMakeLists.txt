@@ -1,0 +1,13 @@
+# The Part II closed loops (issue 13): x' = f + g u with a synthesised
+# state feedback, the plant generated from the problem file. Links the
+# simulation core only; `tfsim state` (cli/) generates the plant.
+add_library(tfgen_state STATIC
+  system.cpp     # the loop from two generated evals: plant and controller
+  run.cpp        # one run: outcome, time to converge, max |u|, min G
+  portrait.cpp   # boundary starts and equilibria (Figures 6.3-6.5, 7.1)
+  basin.cpp      # the seeded Monte Carlo over initial states
+  study.cpp      # summary.json
+  report.cpp     # report.md
+  figures.cpp)   # figures.gp and its PNGs
+target_link_libraries(tfgen_state PUBLIC tfgen_sim)
+target_compile_options(tfgen_state PRIVATE -Wall -Wextra)

@@ -1,0 +1,60 @@
+// What one `tfsim state` command computed, and the files that show it:
+// summary.json, report.md and the PNG figures (issue 13). Every number in
+// them is one this study computed; nothing depends on the wall clock, so the
+// same command gives the same bytes.
+#pragma once
+
+#include "state/basin.hpp"
+#include "state/portrait.hpp"
+#include "state/run.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace tfgen::rt::state {
+
+struct TrajectoryRun {
+  std::string id;  // run_01, ...: the directory of its trajectory.csv
+  std::vector<double> x0, p;
+  RunStats stats;
+};
+
+struct PortraitRun {  // one parameter value
+  std::vector<double> p;
+  std::string data;  // portrait_NN.dat: the trajectories in the plane, blank-line separated
+  std::vector<std::vector<double>> starts;
+  std::vector<RunStats> stats;
+  std::vector<Equilibrium> equilibria;
+};
+
+struct BasinRun {  // one parameter value
+  std::vector<double> p;
+  std::string data;  // basin_NN.csv
+  BasinResult result;
+};
+
+struct Study {
+  System* system = nullptr;
+  std::string command, controller, problem_file;
+  nlohmann::ordered_json settings;
+  Plane plane;              // the phase plane of the figures
+  bool has_plane_box = false;  // --portrait gave its box
+  Box box;                  // --basin
+  long long samples = 0;
+  std::uint64_t seed = 0;
+  std::vector<TrajectoryRun> runs;
+  std::vector<PortraitRun> portraits;
+  std::vector<BasinRun> basins;
+  std::vector<std::string> warnings;
+};
+
+// summary.json
+nlohmann::ordered_json summary(const Study& s);
+// report.md, with the figures that `figures` wrote.
+std::string report_markdown(const Study& s, const std::vector<std::string>& figures);
+// The gnuplot scripts and PNGs in `dir`: the figures' file names, or why not.
+std::vector<std::string> figures(const Study& s, const std::string& dir, std::string& why_not);
+
+}  // namespace tfgen::rt::state
