@@ -220,3 +220,10 @@ target_link_libraries(convex_add_controller PRIVATE ex6_4 pendulum)
 add_test(NAME convex_add_controller COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_add_controller.sh
   $<TARGET_FILE:convex_add_controller> $<TARGET_PROPERTY:ex6_4,INTERFACE_TFGEN_MANIFEST>
   $<TARGET_PROPERTY:pendulum,INTERFACE_TFGEN_MANIFEST> ${PROJECT_SOURCE_DIR})
+
+# --- Part II in closed loop (issue 13, docs/convex.md) ---------------------------
+# tfsim state: Figures 6.5, 6.6, 7.1, Examples 6.2/6.3 without control, the
+# equilibria of 6.3, the pendulum of Example 6.1 (nonlinear and linearised),
+# the basin Monte Carlo (deterministic on 1 and 2 threads), u and G of a run
+# against SymPy, bad input.
+add_test(NAME state COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/state.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})

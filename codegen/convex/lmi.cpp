@@ -57,13 +57,14 @@ Linear linearize(const Problem& pr) {
   for (const auto& s : pr.x) at[s] = 0;
   for (std::size_t k = 0; k < pr.q(); ++k)
     at[pr.p[k]] = GiNaC::numeric((pr.parameters[k].lo + pr.parameters[k].hi) / 2);
+  const GiNaC::ex h0 = pr.h.subs(at);  // f = f~/h, g = g~/h (6.3.6) with f~(0) = 0: the Jacobians are f~'(0)/h(0), g~(0)/h(0)
   for (std::size_t i = 0; i < pr.n(); ++i) {
     lin.A.emplace_back();
     for (std::size_t j = 0; j < pr.n(); ++j)
-      lin.A[i].push_back(to_rational(pr.f[i].diff(pr.x[j]).subs(at), fmt::format("f[{}]", i)));
+      lin.A[i].push_back(to_rational(pr.f[i].diff(pr.x[j]).subs(at) / h0, fmt::format("f[{}]", i)));
     lin.B.emplace_back();
     for (std::size_t k = 0; k < pr.m(); ++k)
-      lin.B[i].push_back(to_rational(pr.g[i][k].subs(at), fmt::format("g[{}][{}]", i, k)));
+      lin.B[i].push_back(to_rational(pr.g[i][k].subs(at) / h0, fmt::format("g[{}][{}]", i, k)));
   }
   return lin;
 }

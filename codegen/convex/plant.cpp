@@ -1,5 +1,6 @@
 #include "convex/plant.hpp"
 
+#include "convex/lmi.hpp"
 #include "convex/sos.hpp"
 #include "convex/templates.hpp"
 #include "emit/from_ginac.hpp"
@@ -77,6 +78,19 @@ std::string upper(std::string s) {
 }
 
 }  // namespace
+
+Problem linearised(const Problem& pr) {
+  const Linear lin = linearize(pr);
+  Problem out = pr;
+  out.name = pr.name + "_linear";
+  out.h = 1;
+  for (std::size_t i = 0; i < pr.n(); ++i) {
+    out.f[i] = 0;
+    for (std::size_t j = 0; j < pr.n(); ++j) out.f[i] += GiNaC::numeric(lin.A[i][j]) * pr.x[j];
+    for (std::size_t k = 0; k < pr.m(); ++k) out.g[i][k] = GiNaC::numeric(lin.B[i][k]);
+  }
+  return out;
+}
 
 PlantCode plant_code(const Problem& pr, const json& controller) {
   PlantCode pc;

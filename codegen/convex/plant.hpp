@@ -35,4 +35,8 @@ struct PlantCode {
 // the problem (kind, states, inputs) or lacks what the certificate needs.
 PlantCode plant_code(const Problem& pr, const nlohmann::json& controller);
 
+// The problem with f, g replaced by their linearisation at 0 (A x, B of
+// lmi.hpp's linearize, h = 1), named NAME_linear: Figure 6.2's plant.
+Problem linearised(const Problem& pr);
+
 }  // namespace tfgen::convex

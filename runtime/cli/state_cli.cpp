@@ -39,7 +39,7 @@ struct Args {
   int per_side = 8, threads = 0;
   long long samples = 1000;
   std::uint64_t seed = 1;
-  bool no_plots = false, quiet = false;
+  bool no_plots = false, quiet = false, linearised = false;
 };
 
 // "NAME=LO:HI,..." over the states: (index, lo, hi) in the order given.
@@ -258,6 +258,7 @@ int run(const Args& a, const std::string& command) {
   convex::Problem pr;
   try {
     pr = convex::read_problem(a.problem);
+    if (a.linearised) pr = convex::linearised(pr);
   } catch (const InputError& e) {
     throw BadInput(e.what());
   }
@@ -284,21 +285,24 @@ int run(const Args& a, const std::string& command) {
   st.samples = a.samples, st.seed = a.seed;
   for (const auto& w : st.warnings) std::fprintf(stderr, "tfsim state: warning: %s\n", w.c_str());
 
-  fs::create_directories(out);
-  std::string controller;
+  std::string controller;  // load_system writes OUT/plant, once the controller is known to fit
   state::System sys = load_system(a, pr, out, controller);
   st.system = &sys, st.controller = controller;
   const RunSettings rs = run_settings(a, pr);
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   st.settings = settings_json(a, rs, threads);
+  fs::create_directories(out);
   if (!a.portrait.empty() || a.basin.empty()) trajectories(st, x0s, ps, rs, out, a.quiet);
   if (!a.portrait.empty()) portraits(st, ps, rs, a.per_side);
   if (!a.basin.empty()) basins(st, ps, rs, threads, a.quiet);
   write_study(st, out, a.no_plots);
   if (!a.quiet) {
     for (const auto& r : st.runs)
-      std::printf("%s: %s, final |x| = %.3g, max |u| = %.3g\n", r.id.c_str(), state::outcome_name(r.stats.outcome),
-                  r.stats.final_norm, r.stats.max_u);
+      if (r.stats.outcome == state::Outcome::Diverged)
+        std::printf("%s: diverged at t = %.4g s\n", r.id.c_str(), r.stats.t_stop);
+      else
+        std::printf("%s: %s, final |x| = %.3g, max |u| = %.3g\n", r.id.c_str(), state::outcome_name(r.stats.outcome),
+                    r.stats.final_norm, r.stats.max_u);
     for (const auto& b : st.basins)
       std::printf("basin: %lld of %zu converged, %lld diverged, %lld slow\n", b.result.converged,
                   b.result.samples.size(), b.result.diverged, b.result.slow);
@@ -331,6 +335,7 @@ int state_main(int argc, char** argv) {
   app.add_option("--samples", a.samples, "basin: initial states per parameter value (default 1000)");
   app.add_option("--seed", a.seed, "basin: seed of the draws (default 1)");
   app.add_option("--threads", a.threads, "basin: threads (default: every core)");
+  app.add_flag("--linearised", a.linearised, "simulate the linearisation x' = Ax + Bu at 0 instead (Figure 6.2)");
   app.add_flag("--no-plots", a.no_plots, "skip the PNG figures");
   app.add_flag("--quiet", a.quiet, "print nothing on success");
   app.add_option("--out", a.out, "output directory")->required();

@@ -17,14 +17,14 @@ namespace {
 
 std::string param_label(const System& sys, const std::vector<double>& p) {
   std::string s;
-  for (std::size_t k = 0; k < p.size(); ++k) s += fmt::format(", {} = {:.3g}", sys.problem().parameters[k].name, p[k]);
+  for (std::size_t k = 0; k < p.size(); ++k) s += fmt::format("{}{} = {:.3g}", k ? ", " : "", sys.problem().parameters[k].name, p[k]);
   return s;
 }
 
 std::string label(const System& sys, const std::vector<double>& p, const std::vector<double>& x0) {
   std::string s = "x0 = (";
   for (std::size_t k = 0; k < x0.size(); ++k) s += fmt::format("{}{:.3g}", k ? ", " : "", x0[k]);
-  return s + ")" + param_label(sys, p);
+  return s + ")" + (p.empty() ? "" : ", " + param_label(sys, p));
 }
 
 // Time responses of one run (Figures 6.2, 6.6): the states, the inputs, the certificate.
@@ -84,8 +84,23 @@ std::string portrait(const Study& st, std::size_t k, std::vector<std::string>& f
 }
 
 // The basin map: converged, diverged and slow initial states in the plane of the box's first two states.
+// A box of one state: that state against the time to converge (diverged and slow at t_end).
+std::string basin_line(const Study& st, std::size_t k, std::vector<std::string>& figs) {
+  const std::string png = fmt::format("basin_{:02}.png", k + 1), csv = fmt::format("basin_{:02}.csv", k + 1);
+  figs.push_back(png);
+  const int ci = 3 + st.box.index[0], ct = 3 + st.system->n();
+  const double t_end = st.settings.value("t_end", 0.0);
+  return fmt::format(
+      "set output '{0}'\nset title 'basin {1}'\nset xlabel '{2}'\nset ylabel 'time to converge [s]'\n"
+      "plot '{3}' using {4}:($2==0?${5}:1/0) with points pt 7 ps 0.4 lc rgb '#009e73' title 'converged', "
+      "'' using {4}:($2==1?{6}:1/0) with points pt 7 ps 0.6 lc rgb '#d00000' title 'diverged (at t_end)', "
+      "'' using {4}:($2==2?{6}:1/0) with points pt 7 ps 0.6 lc rgb '#e69f00' title 'slow (at t_end)'\n",
+      png, param_label(*st.system, st.basins[k].p), st.system->problem().states[static_cast<std::size_t>(st.box.index[0])],
+      csv, ci, ct, t_end);
+}
+
 std::string basin(const Study& st, std::size_t k, std::vector<std::string>& figs) {
-  if (st.box.index.size() < 2) return "";
+  if (st.box.index.size() == 1) return basin_line(st, k, figs);
   const std::string png = fmt::format("basin_{:02}.png", k + 1), csv = fmt::format("basin_{:02}.csv", k + 1);
   figs.push_back(png);
   const auto& names = st.system->problem().states;
@@ -112,8 +127,8 @@ std::vector<std::string> figures(const Study& st, const std::string& dir, std::s
   if (st.system->n() >= 2) {
     if (!st.runs.empty()) s += phase(st, figs);
     for (std::size_t k = 0; k < st.portraits.size(); ++k) s += portrait(st, k, figs);
-    for (std::size_t k = 0; k < st.basins.size(); ++k) s += basin(st, k, figs);
   }
+  for (std::size_t k = 0; k < st.basins.size(); ++k) s += basin(st, k, figs);
   const fs::path gp = fs::path(dir) / "figures.gp";
   std::ofstream(gp) << s;
   why_not = run_gnuplot(gp.string());

@@ -23,6 +23,11 @@ std::vector<std::string> param_names(const System& sys) {
   return n;
 }
 
+// "p = 0.7" (bold), the heading of one parameter value's results.
+std::string at_p(const System& sys, const std::vector<double>& p) {
+  return p.empty() ? std::string() : "**" + point(param_names(sys), p) + "**: ";
+}
+
 std::string cert_header(const System& sys) {
   const auto& c = sys.certificate();
   return c.size() == 1 ? " min G |" : c.size() == 2 ? " max dV/dt |" : "";
@@ -55,8 +60,8 @@ std::string portraits_section(const Study& st, const std::vector<std::string>& f
     const PortraitRun& p = st.portraits[k];
     long long conv = 0;
     for (const auto& s : p.stats) conv += s.outcome == Outcome::Converged;
-    md += fmt::format("p: {}. {} trajectories from the boundary of the box, {} converged.\n\n",
-                      point(param_names(sys), p.p), p.stats.size(), conv);
+    md += fmt::format("{}{} trajectories from the boundary of the box, {} converged.\n\n", at_p(sys, p.p),
+                      p.stats.size(), conv);
     md += "| equilibrium | type | eigenvalues of the Jacobian |\n|---|---|---|\n";
     for (const auto& e : p.equilibria) {
       std::string ev;
@@ -80,8 +85,8 @@ std::string basins_section(const Study& st, const std::vector<std::string>& figs
     const BasinRun& b = st.basins[k];
     const BasinResult& r = b.result;
     const double n = static_cast<double>(r.samples.size());
-    md += fmt::format("p: {}. converged {} ({:.2f} %), diverged {} ({:.2f} %), slow {} ({:.2f} %); time to converge: "
-                      "median {} s, 95th percentile {} s.\n\n", point(param_names(sys), b.p), r.converged,
+    md += fmt::format("{}converged {} ({:.2f} %), diverged {} ({:.2f} %), slow {} ({:.2f} %); time to converge: "
+                      "median {} s, 95th percentile {} s.\n\n", at_p(sys, b.p), r.converged,
                       100 * r.converged / n, r.diverged, 100 * r.diverged / n, r.slow, 100 * r.slow / n,
                       g4(r.t_median), g4(r.t_p95));
     md += "| worst sample | x(0) | outcome | t to converge | final \\|x\\| |\n|---|---|---|---|---|\n";
