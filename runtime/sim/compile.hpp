@@ -30,7 +30,11 @@ struct LoadResult {
 // else /tmp/tfgen-cache.
 std::string default_cache_dir();
 
-// Compiles (or finds in the cache) and loads the controller in header_path.
+// Compiles (or finds in the cache) and loads the generated header in
+// header_path: any eval(in, par, out) with N_IN, N_PAR, N_OUT and the slot
+// names (a controller of any front end, or the plant of `tfsim state`);
+// n, m, rho, q are read too when the header declares RHO (the
+// tuning-functions contract), else 0.
 // The cache entry is <cache_dir>/<key>/ holding NAME.so, a copy of the
 // header, the shim translation unit and compile.log. Throws
 // std::runtime_error with a one-line message on any failure.
