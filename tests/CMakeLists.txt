@@ -227,3 +227,8 @@ add_test(NAME convex_add_controller COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_a
 # the basin Monte Carlo (deterministic on 1 and 2 threads), u and G of a run
 # against SymPy, bad input.
 add_test(NAME state COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/state.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
+# docs/convex-loops.md is what scripts/state_report.sh writes (figures: written).
+add_test(NAME docs_state_stale
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/state_report.sh
+          ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/docs/convex-loops.md)
+set_tests_properties(docs_state_stale PROPERTIES LABELS "docs;slow" TIMEOUT 900)

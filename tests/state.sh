@@ -38,6 +38,20 @@ $py "$src/tests/state_peer.py" "$ex/ex7_3.json" "$tmp/ex7_3/ex7_3.json" "$tmp/r7
   && q "$tmp/r65/summary.json" "s['runs'][0]['converged'] and s['runs'][0]['min_G'] > 0" \
   && ok "Example 6.5 from (-1, 1, 0, -1, 2, -3): converges" || bad "Example 6.5"
 
+# Figure 6.2: the LMI controller of Example 6.1 on the linearised and on the nonlinear pendulum (sin, cos in f, g)
+pend="$ex/pendulum.json --controller $tmp/pendulum/pendulum.hpp --x0 0.1,-2,0.2,-0.4 --t-end 10"
+"$tfsim" state $pend --linearised --out "$tmp/pl" --quiet \
+  && q "$tmp/pl/summary.json" "s['runs'][0]['converged'] and s['runs'][0]['max_Vdot'] < 0" \
+  && ok "pendulum, linearised: converges, dV/dt < 0" || bad "pendulum linearised"
+"$tfsim" state $pend --out "$tmp/pn" --quiet \
+  && q "$tmp/pn/summary.json" "s['runs'][0]['converged']" && grep -q "std::sin" "$tmp/pn/plant/pendulum_plant.hpp" \
+  && ok "pendulum, nonlinear (6.7)-(6.8): the LMI controller stabilises it from (0.1, -2, 0.2, -0.4)" || bad "pendulum nonlinear"
+# and loses it from far enough: the initial angles it catches form an interval around 0 inside (-1.5, 1.5)
+"$tfsim" state "$ex/pendulum.json" --controller "$tmp/pendulum/pendulum.hpp" --basin x3=-1.5:1.5 --samples 200 --x0 0,0,0,0 \
+  --t-end 20 --out "$tmp/pb" --quiet --no-plots \
+  && q "$tmp/pb/summary.json" "0 < s['basins'][0]['converged'] < 200" && ok "pendulum: some initial angles in [-1.5, 1.5] are caught, not all" \
+  || bad "pendulum basin: $(grep -m3 'converged\|diverged\|slow' "$tmp/pb/summary.json" | tr -d '\n')"
+
 # Examples 6.2, 6.3 without control: x2 = 0, x1 >= 2 does not converge (x1 = 2 stays, x1 > 2 escapes); others do
 for e in ex6_2 ex6_3; do
   "$tfsim" state "$ex/$e.json" --x0 "2,0;2.5,0;4,0;1.9,0;3,0.1;-3,3;5,1;0,-4" --t-end 30 --out "$tmp/$e" --quiet \
