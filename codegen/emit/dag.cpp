@@ -20,7 +20,14 @@ std::size_t hash_of(const Node& n) {
   h = mix(h, n.var);
   for (const auto& [id, c] : n.terms) h = mix(mix(h, id), cln::equal_hashcode(c));
   for (const auto& [id, e] : n.factors) h = mix(mix(h, id), static_cast<std::size_t>(e));
+  if (n.kind == Kind::Func) h = mix(mix(h, static_cast<std::size_t>(n.fn)), n.arg);
   return h;
+}
+
+// An integer exponent as an int; huge ones are refused.
+int exponent(const cln::cl_I& e) {
+  if (cln::abs(e) > 1000000) throw std::domain_error("exponent too large in expression DAG");
+  return cln::cl_I_to_int(e);
 }
 
 Rational rational_power(const Rational& base, int e) {
@@ -30,6 +37,19 @@ Rational rational_power(const Rational& base, int e) {
 }
 
 }  // namespace
+
+const char* fn_name(Fn f) {
+  switch (f) {
+    case Fn::Sin: return "sin";
+    case Fn::Cos: return "cos";
+    case Fn::Exp: return "exp";
+    case Fn::Log: return "log";
+    case Fn::Tanh: return "tanh";
+    case Fn::Sqrt: return "sqrt";
+    case Fn::Pow: return "pow";
+  }
+  throw std::logic_error("unknown function");
+}
 
 // Sums with more terms than this stay one shared node when they appear
 // inside another sum (α_i holds β_i, λ̇_n holds u): flattening them would
@@ -41,6 +61,7 @@ bool Dag::Equal::operator()(NodeId a, NodeId b) const {
   const Node& x = (*nodes)[a];
   const Node& y = (*nodes)[b];
   if (x.hash != y.hash || x.kind != y.kind || x.var != y.var) return false;
+  if (x.fn != y.fn || x.arg != y.arg) return false;
   if (x.coef != y.coef) return false;
   if (x.terms.size() != y.terms.size() || x.factors.size() != y.factors.size()) return false;
   for (std::size_t i = 0; i < x.terms.size(); ++i)
@@ -100,6 +121,7 @@ void Dag::absorb_term(std::vector<std::pair<NodeId, Rational>>& acc, Rational& c
       return;
     case Kind::Mul:  // coefficient 1 here: sum() splits c·X before calling
     case Kind::Var:
+    case Kind::Func:
       acc.emplace_back(t, a);
       return;
   }
@@ -192,6 +214,57 @@ NodeId Dag::scale(NodeId a, const Rational& c) {
   return product({{a, 1}}, c);
 }
 
+NodeId Dag::func(Fn f, NodeId a) {
+  if (f == Fn::Pow) throw std::invalid_argument("func: a power needs its exponent (rpow)");
+  const Node& x = nodes_[a];
+  if (x.kind == Kind::Const) {
+    if (cln::zerop(x.coef) && (f == Fn::Sin || f == Fn::Sqrt)) return zero_;
+    if (cln::zerop(x.coef) && (f == Fn::Cos || f == Fn::Exp)) return one_;
+    if (x.coef == 1 && f == Fn::Log) return zero_;
+    if (x.coef == 1 && f == Fn::Sqrt) return one_;
+  }
+  Node n;
+  n.kind = Kind::Func;
+  n.fn = f;
+  n.arg = a;
+  n.deps = x.deps;
+  return intern(std::move(n));
+}
+
+NodeId Dag::rpow(NodeId a, const Rational& r) {
+  if (cln::denominator(r) == 1) return pow(a, exponent(cln::numerator(r)));
+  if (cln::denominator(r) == 2) return pow(func(Fn::Sqrt, a), exponent(cln::numerator(r)));
+  const Node& x = nodes_[a];
+  if (x.kind == Kind::Const && x.coef == 1) return one_;
+  if (x.kind == Kind::Const && cln::zerop(x.coef)) {
+    if (cln::minusp(r)) throw std::domain_error("division by zero in expression DAG");
+    return zero_;
+  }
+  Node n;
+  n.kind = Kind::Func;
+  n.fn = Fn::Pow;
+  n.coef = r;
+  n.arg = a;
+  n.deps = x.deps;
+  return intern(std::move(n));
+}
+
+// f'(a) for the Func node f = fn(a).
+NodeId Dag::outer_derivative(NodeId f) {
+  const Node n = nodes_[f];  // copy: interning below may reallocate nodes_
+  const NodeId a = n.arg;
+  switch (n.fn) {
+    case Fn::Sin: return func(Fn::Cos, a);
+    case Fn::Cos: return scale(func(Fn::Sin, a), -1);
+    case Fn::Exp: return f;
+    case Fn::Log: return pow(a, -1);
+    case Fn::Tanh: return sum({{pow(f, 2), -1}}, 1);             // 1 − tanh²
+    case Fn::Sqrt: return product({{f, -1}}, Rational(1) / 2);   // 1 / (2 sqrt a)
+    case Fn::Pow: return scale(rpow(a, n.coef - 1), n.coef);     // r a^(r−1)
+  }
+  throw std::logic_error("unknown function");
+}
+
 NodeId Dag::diff(NodeId f, std::uint32_t v) {
   if (v >= kMaxDiffVars) throw std::invalid_argument("variable cannot be differentiated against");
   if (!(nodes_[f].deps & (std::uint64_t{1} << v))) return zero_;
@@ -236,6 +309,11 @@ NodeId Dag::diff(NodeId f, std::uint32_t v) {
       result = sum(terms);
       break;
     }
+    case Kind::Func: {  // ∂f(a) = f'(a) ∂a, built in this order (deterministic ids)
+      const NodeId outer = outer_derivative(f);
+      result = mul(outer, diff(n.arg, v));
+      break;
+    }
   }
   diff_memo_.emplace(key, result);
   return result;
@@ -260,6 +338,7 @@ std::vector<NodeId> Dag::reachable(const std::vector<NodeId>& roots) const {
     seen[id] = 1;
     for (const auto& t : nodes_[id].terms) stack.push_back(t.first);
     for (const auto& f : nodes_[id].factors) stack.push_back(f.first);
+    if (nodes_[id].kind == Kind::Func) stack.push_back(nodes_[id].arg);
   }
   std::vector<NodeId> out;
   for (NodeId id = 0; id < nodes_.size(); ++id)

@@ -21,16 +21,26 @@ namespace tfgen {
 using NodeId = std::uint32_t;
 using Rational = cln::cl_RA;
 
-enum class Kind : std::uint8_t { Const, Var, Add, Mul };
+enum class Kind : std::uint8_t { Const, Var, Add, Mul, Func };
+
+// The elementary functions of a Func node; Pow is a^r for a rational r that
+// is not an integer (integer powers are products).
+enum class Fn : std::uint8_t { Sin, Cos, Exp, Log, Tanh, Sqrt, Pow };
+
+// Its name in C: "sin", ..., "sqrt", "pow".
+const char* fn_name(Fn f);
 
 // Add:   coef + Σ terms[i].second · terms[i].first     (terms sorted by id)
 // Mul:   coef · Π factors[i].first ^ factors[i].second  (factors sorted by id)
+// Func:  fn(arg); for Fn::Pow, arg ^ coef
 // Const: coef.   Var: variable `var`.
 struct Node {
   Kind kind = Kind::Const;
   Rational coef = 0;
   std::vector<std::pair<NodeId, Rational>> terms;
   std::vector<std::pair<NodeId, int>> factors;
+  Fn fn = Fn::Sin;
+  NodeId arg = 0;
   std::uint32_t var = 0;
   std::uint64_t deps = 0;  // bit v set: depends on differentiable variable v
   std::size_t hash = 0;
@@ -63,6 +73,13 @@ class Dag {
   NodeId scale(NodeId a, const Rational& c);
   NodeId pow(NodeId a, int e) { return product({{a, e}}); }
 
+  // f(a) for f in Sin ... Sqrt; sin 0 = 0, cos 0 = 1, exp 0 = 1, log 1 = 0,
+  // sqrt 0 = 0, sqrt 1 = 1.
+  NodeId func(Fn f, NodeId a);
+  // a^r: a product for an integer r, sqrt(a)^(2r) for a half-integer r,
+  // else a Pow node (0^r = 0 for r > 0, 1^r = 1).
+  NodeId rpow(NodeId a, const Rational& r);
+
   // ∂f/∂(variable v), memoised.
   NodeId diff(NodeId f, std::uint32_t v);
 
@@ -93,6 +110,7 @@ class Dag {
   };
 
   NodeId intern(Node&& n);
+  NodeId outer_derivative(NodeId f);  // f'(a) of a Func node f(a)
   void absorb_term(std::vector<std::pair<NodeId, Rational>>& acc,
                    Rational& constant, NodeId t, const Rational& a) const;
 
@@ -122,7 +140,17 @@ class Ex {
   Ex pow(int e) const { return {g_, g_->pow(id_, e)}; }
   Ex diff(std::uint32_t v) const { return {g_, g_->diff(id_, v)}; }
 
+  friend Ex sin(const Ex& a) { return a.apply(Fn::Sin); }
+  friend Ex cos(const Ex& a) { return a.apply(Fn::Cos); }
+  friend Ex exp(const Ex& a) { return a.apply(Fn::Exp); }
+  friend Ex log(const Ex& a) { return a.apply(Fn::Log); }
+  friend Ex tanh(const Ex& a) { return a.apply(Fn::Tanh); }
+  friend Ex sqrt(const Ex& a) { return a.apply(Fn::Sqrt); }
+  friend Ex pow(const Ex& a, const Rational& r) { return {a.g_, a.g_->rpow(a.id_, r)}; }
+
  private:
+  Ex apply(Fn f) const { return {g_, g_->func(f, id_)}; }
+
   Dag* g_ = nullptr;
   NodeId id_ = 0;
 };
