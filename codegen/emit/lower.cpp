@@ -86,6 +86,7 @@ Program lower(Dag& dag, const std::vector<NodeId>& outputs) {
     for (const auto& t : n.terms) c.emplace_back(t.first, 1);
     if (n.kind == Kind::Mul)
       for (const auto& [b, e] : p.factors(id)) c.emplace_back(b, (e >= 2 || e <= -2) ? 2 : 1);
+    if (n.kind == Kind::Func) c.emplace_back(n.arg, 1);
     return c;
   };
   struct Frame {
@@ -122,7 +123,7 @@ Program lower(Dag& dag, const std::vector<NodeId>& outputs) {
       continue;
     }
     if (n.kind == Kind::Const) continue;
-    if (uses[id] >= 2) {
+    if (uses[id] >= 2 || n.kind == Kind::Func) {
       p.temp_of.emplace(id, p.temps.size());
       p.temps.push_back(id);
     }

@@ -31,7 +31,8 @@ struct Program {
 //    products becomes one product node (x·y·z and x·y·w share x·y), greedily,
 //    most frequent pair first, until no pair repeats.
 // 2. A non-leaf node becomes a temporary when it is referenced twice or more
-//    (counting outputs) or raised to a power ≥ 2; others are inlined.
+//    (counting outputs) or raised to a power ≥ 2, and every function call
+//    (Func node) does; others are inlined.
 // New product nodes are added to `dag` (never flattened, see raw_product).
 Program lower(Dag& dag, const std::vector<NodeId>& outputs);
 

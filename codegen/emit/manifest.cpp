@@ -10,7 +10,9 @@ std::map<std::string, std::string> manifest_values(const Slots& slots, const Emi
   ordered_json stats;
   stats["dag_nodes"] = e.reachable_nodes;
   stats["temporaries"] = e.body.temp_count;
-  stats["ops"] = {{"add", ops.adds}, {"mul", ops.muls}, {"div", ops.divs}, {"pow", ops.pows}, {"total", ops.total()}};
+  stats["ops"] = {{"add", ops.adds}, {"mul", ops.muls}, {"div", ops.divs}, {"pow", ops.pows}};
+  if (ops.funcs > 0) stats["ops"]["func"] = ops.funcs;  // absent when zero: older manifests unchanged
+  stats["ops"]["total"] = ops.total();
   const auto dump = [](const ordered_json& j) { return j.dump(); };
   return {{"in", dump(slots.in)}, {"par", dump(slots.par)}, {"out", dump(slots.out)}, {"stats", dump(stats)}};
 }

@@ -2,7 +2,7 @@
 // template: the slot names and the statistics of the emitted code.
 //   in, par, out  arrays of slot names, in slot order
 //   stats         {"dag_nodes": nodes the outputs use, "temporaries": ...,
-//                  "ops": {"add", "mul", "div", "pow", "total"}}
+//                  "ops": {"add", "mul", "div", "pow", "func" (when nonzero), "total"}}
 #pragma once
 
 #include "emit/slots.hpp"

@@ -115,6 +115,12 @@ class Printer {
         if (neg) out = "-" + out;
         return as_factor ? "(" + out + ")" : out;
       }
+      case Kind::Func: {  // f(a), or pow(a, r)
+        ++ops_.funcs;
+        const std::string a = expr(n.arg);
+        if (n.fn == Fn::Pow) return s_.call(n.fn) + "(" + a + ", " + literal(n.coef, s_) + ")";
+        return s_.call(n.fn) + "(" + a + ")";
+      }
     }
     throw std::logic_error("unknown node kind");
   }

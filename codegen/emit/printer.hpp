@@ -12,15 +12,21 @@ struct ScalarStyle {
   std::string type = "double";
   std::string literal_suffix;       // "f" for float
   std::string pow = "std::pow";     // "pow", "powf", "std::pow"
+  std::string math_prefix = "std::";  // the other library functions: std::sin, sin, sinf
+  std::string math_suffix;
   static ScalarStyle cpp_double() { return {}; }
-  static ScalarStyle cpp_float() { return {"float", "f", "std::pow"}; }
-  static ScalarStyle c_double() { return {"double", "", "pow"}; }
-  static ScalarStyle c_float() { return {"float", "f", "powf"}; }
+  static ScalarStyle cpp_float() { return {"float", "f", "std::pow", "std::", ""}; }
+  static ScalarStyle c_double() { return {"double", "", "pow", "", ""}; }
+  static ScalarStyle c_float() { return {"float", "f", "powf", "", "f"}; }
+
+  // The library function of f: "std::sin", "sin" or "sinf"; Fn::Pow is `pow`.
+  std::string call(Fn f) const { return f == Fn::Pow ? pow : math_prefix + fn_name(f) + math_suffix; }
 };
 
+// pows: integer powers printed as pow calls; funcs: function calls (Func nodes).
 struct OpCount {
-  long adds = 0, muls = 0, divs = 0, pows = 0;
-  long total() const { return adds + muls + divs + pows; }
+  long adds = 0, muls = 0, divs = 0, pows = 0, funcs = 0;
+  long total() const { return adds + muls + divs + pows + funcs; }
 };
 
 struct PrintedBody {
