@@ -7,6 +7,7 @@
 #include <ginac/ginac.h>
 
 #include <functional>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace tfgen {
@@ -32,12 +33,26 @@ class ToGinac {
         e = GiNaC::numeric(n.coef);
         for (const auto& [b, k] : n.factors) e *= GiNaC::pow((*this)(b), k);
         break;
+      case Kind::Func: e = apply(n.fn, n.coef, (*this)(n.arg)); break;
     }
     memo_.emplace(id, e);
     return e;
   }
 
  private:
+  static GiNaC::ex apply(Fn f, const Rational& r, const GiNaC::ex& a) {
+    switch (f) {
+      case Fn::Sin: return GiNaC::sin(a);
+      case Fn::Cos: return GiNaC::cos(a);
+      case Fn::Exp: return GiNaC::exp(a);
+      case Fn::Log: return GiNaC::log(a);
+      case Fn::Tanh: return GiNaC::tanh(a);
+      case Fn::Sqrt: return GiNaC::sqrt(a);
+      case Fn::Pow: return GiNaC::pow(a, GiNaC::numeric(r));
+    }
+    throw std::logic_error("unknown function");
+  }
+
   const Dag& dag_;
   std::function<GiNaC::ex(std::uint32_t)> symbol_;
   std::unordered_map<NodeId, GiNaC::ex> memo_;
