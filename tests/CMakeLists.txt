@@ -100,12 +100,15 @@ add_executable(tfgen_tests
   lyapunov_test.cpp
   hand_test.cpp
   sensitivity_test.cpp
-  robust_test.cpp)
+  robust_test.cpp
+  func_test.cpp)
 add_dependencies(tfgen_tests test_headers)
 target_include_directories(tfgen_tests PRIVATE ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tfgen_tests PRIVATE tfgen_emit tfgen_tf Catch2::Catch2)
-# sensitivity_test runs the tfgen binary (--format json).
-target_compile_definitions(tfgen_tests PRIVATE TFGEN_TFGEN="$<TARGET_FILE:tfgen>")
+target_link_libraries(tfgen_tests PRIVATE tfgen_emit tfgen_tf Catch2::Catch2 ${CMAKE_DL_LIBS})
+# sensitivity_test runs the tfgen binary (--format json); func_test compiles
+# emitted code with the project's compilers and dlopens it.
+target_compile_definitions(tfgen_tests PRIVATE TFGEN_TFGEN="$<TARGET_FILE:tfgen>"
+  TFGEN_TEST_CXX="${CMAKE_CXX_COMPILER}" TFGEN_TEST_CC="${CMAKE_C_COMPILER}")
 # The generated code is compiled with the optimiser off: it is large and the
 # test checks numbers, not speed.
 set_source_files_properties(eval_test.cpp sensitivity_test.cpp robust_test.cpp PROPERTIES COMPILE_OPTIONS "-O1")
