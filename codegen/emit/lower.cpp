@@ -13,11 +13,11 @@ using Factors = std::vector<std::pair<NodeId, int>>;
 void share_subproducts(Dag& dag, const std::vector<NodeId>& nodes, Program& p) {
   std::map<NodeId, std::vector<NodeId>> keys;  // product → sorted factor keys
   for (NodeId id : nodes) {
-    const Node& n = dag.node(id);
-    if (n.kind != Kind::Mul || n.factors.size() < 2)
+    if (dag.node(id).kind != Kind::Mul || dag.node(id).factors.size() < 2)
       continue;
+    const Factors factors = dag.node(id).factors;  // copy: product() may reallocate the nodes
     std::vector<NodeId> k;
-    for (const auto& [b, e] : n.factors) k.push_back(e == 1 ? b : dag.product({{b, e}}));
+    for (const auto& [b, e] : factors) k.push_back(e == 1 ? b : dag.product({{b, e}}));
     std::sort(k.begin(), k.end());
     keys.emplace(id, std::move(k));
   }
