@@ -2,7 +2,8 @@
 // integer and rational powers, rational numbers, and sin, cos, exp, log,
 // tanh, sqrt. Anything else (another function, a floating-point number, a
 // symbol not in `vars`) throws InputError naming it. The same expression
-// gives the same node ids: operands are read in GiNaC's canonical order.
+// gives the same node ids in any process: sums and products are read in an
+// order and with signs of their own, not GiNaC's (which vary, from_ginac.cpp).
 #pragma once
 
 #include "emit/dag.hpp"
