@@ -95,10 +95,16 @@ GiNaC::ex random_ex(std::mt19937_64& rng, int depth) {
   }
 }
 
+std::vector<GiNaC::ex> random_expressions(std::uint64_t seed, int count, int depth) {
+  std::mt19937_64 rng(seed);
+  std::vector<GiNaC::ex> es;
+  for (int k = 0; k < count; ++k) es.push_back(random_ex(rng, depth));
+  return es;
+}
+
 std::vector<GiNaC::ex> test_expressions() {
   std::vector<GiNaC::ex> es = fixed_expressions();
-  std::mt19937_64 rng(20260611);
-  for (int k = 0; k < 40; ++k) es.push_back(random_ex(rng, 3));
+  for (const GiNaC::ex& e : random_expressions(20260611, 40, 3)) es.push_back(e);
   return es;
 }
 
@@ -292,6 +298,30 @@ TEST_CASE("from_ginac is deterministic", "[func]") {
   CHECK(ia == ib);
   CHECK(a.size() == b.size());
   CHECK(build(a) == ia);  // and converting again adds nothing
+}
+
+TEST_CASE("from_ginac does not depend on GiNaC's order of terms", "[func]") {
+  // GiNaC orders the operands of sums and products by hashes that vary from
+  // process to process; symbols made later, in another order, reorder them
+  // within one process.
+  const GiNaC::symbol q("p"), y2("x2"), y1("x1");
+  const std::vector<std::pair<GiNaC::symbol, std::uint32_t>> renamed = {{y1, 0}, {y2, 1}, {q, Slots::kParamBase}};
+  const auto code = [](const GiNaC::ex& e, const std::vector<std::pair<GiNaC::symbol, std::uint32_t>>& vars) {
+    Unit unit;
+    unit.input("x[1]"), unit.input("x[2]"), unit.parameter("p");
+    const Ex f{&unit.dag(), from_ginac(unit.dag(), e, vars)};
+    unit.output("f", f);
+    unit.output("df", f.diff(0));
+    const Emitted em = emit(unit, {});
+    return em.body.temps + em.body.outs;
+  };
+  std::vector<GiNaC::ex> es = test_expressions();
+  for (int depth : {3, 4})
+    for (const GiNaC::ex& e : random_expressions(99 + depth, 1000, depth)) es.push_back(e);
+  for (const GiNaC::ex& e : es) {
+    INFO("e = " << e);
+    CHECK(code(e, kVars) == code(e.subs(GiNaC::lst{x1 == y1, x2 == y2, p == q}), renamed));
+  }
 }
 
 namespace {
