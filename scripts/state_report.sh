@@ -30,8 +30,8 @@ run() {  # NAME tfsim-state arguments...
   "$tfsim" state "$@" --quiet --out "$out/$name"
 }
 pend="$ex/pendulum.json --controller $out/ctl/pendulum/pendulum.hpp"
-run fig6_2_linear $pend --linearised --x0 0.1,-2,0.2,-0.4 --t-end 10
-run fig6_2 $pend --x0 0.1,-2,0.2,-0.4 --t-end 10
+run fig6_2_linear $pend --linearised --x0 0.1,-2,0.2,-0.4 --t-end 30
+run fig6_2 $pend --x0 0.1,-2,0.2,-0.4 --t-end 30
 run pendulum_basin $pend --basin x3=-1.5:1.5 --samples 601 --t-end 20 --x0 0,0,0,0
 exc="2,0;2.5,0;4,0;1.9,0;3,0.1;-3,3;5,1;0,-4"
 run fig6_3 $ex/ex6_2.json --portrait x1=-4:4,x2=-4:4 --x0 "$exc" --t-end 30

@@ -39,7 +39,7 @@ $py "$src/tests/state_peer.py" "$ex/ex7_3.json" "$tmp/ex7_3/ex7_3.json" "$tmp/r7
   && ok "Example 6.5 from (-1, 1, 0, -1, 2, -3): converges" || bad "Example 6.5"
 
 # Figure 6.2: the LMI controller of Example 6.1 on the linearised and on the nonlinear pendulum (sin, cos in f, g)
-pend="$ex/pendulum.json --controller $tmp/pendulum/pendulum.hpp --x0 0.1,-2,0.2,-0.4 --t-end 10"
+pend="$ex/pendulum.json --controller $tmp/pendulum/pendulum.hpp --x0 0.1,-2,0.2,-0.4 --t-end 30"
 "$tfsim" state $pend --linearised --out "$tmp/pl" --quiet \
   && q "$tmp/pl/summary.json" "s['runs'][0]['converged'] and s['runs'][0]['max_Vdot'] < 0" \
   && ok "pendulum, linearised: converges, dV/dt < 0" || bad "pendulum linearised"

@@ -66,6 +66,7 @@ NodeId substitute(Design& d, std::uint32_t x, const std::vector<Rational>& k, in
     const Node n = g.node(id);  // copy: interning may grow the node vector
     NodeId r = id;
     switch (n.kind) {
+      case Kind::Func: throw std::logic_error("sensitivity: the linear design has no elementary functions");
       case Kind::Const: break;
       case Kind::Var:
         if (auto it = leaf.find(n.var); it != leaf.end()) r = it->second;
@@ -112,6 +113,7 @@ Probe probe(const Dag& g, NodeId root, std::uint64_t seed) {
     const Node& n = g.node(id);
     BiPolyP r;
     switch (n.kind) {
+      case Kind::Func: throw std::logic_error("sensitivity: the linear design has no elementary functions");
       case Kind::Const: r = BiPolyP::constant(Zp::from(n.coef)); break;
       case Kind::Var: r = leaf(n.var); break;
       case Kind::Add:
@@ -148,6 +150,7 @@ class Coefficients {
     const Node& n = g_.node(id);
     GiNaC::ex r = 0;
     switch (n.kind) {
+      case Kind::Func: throw std::logic_error("sensitivity: the linear design has no elementary functions");
       case Kind::Const: r = (i == 0 && j == 0) ? GiNaC::ex(GiNaC::numeric(n.coef)) : GiNaC::ex(0); break;
       case Kind::Var:
         if (n.var == kEps) r = (i == 1 && j == 0) ? 1 : 0;
@@ -462,6 +465,7 @@ class NuBody {
     const Cell& S = ws_.at.at(id);
     const std::string W = fmt::format("w[{}]", S.off);
     switch (n.kind) {
+      case Kind::Func: throw std::logic_error("sensitivity: the linear design has no elementary functions");
       case Kind::Const: return fmt::format("  {} = {};\n", W, lit(n.coef));
       case Kind::Var:
         if (n.var == kEps || n.var == kKappa)  // ε: [0, 1]ᵀ; κ: [0, 1]
