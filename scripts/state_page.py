@@ -21,13 +21,15 @@ def eq_table(s):
     return "\n".join(rows)
 
 
-def run_table(s, extra=()):
-    head = "| x(0) | p | outcome | final \\|x\\| | t to 1e-3 \\|x(0)\\| | max \\|u\\| |" + "".join(f" {h} |" for h, _ in extra)
-    rows = [head, "|" + "---|" * (6 + len(extra))]
+def run_table(s, extra=(), label=None):
+    """The runs of summary s; `label` (heading, cell) puts a first column before them."""
+    first = f"| {label[0]} " if label else ""
+    head = first + "| x(0) | p | outcome | final \\|x\\| | t to 1e-3 \\|x(0)\\| | max \\|u\\| |" + "".join(f" {h} |" for h, _ in extra)
+    rows = [head, "|" + "---|" * (6 + len(extra) + (1 if label else 0))]
     for r in s["runs"]:
         p = ", ".join(f"{k} = {g(v)}" for k, v in r["p"].items()) or "-"
         cells = "".join(f" {g(r.get(k))} |" for _, k in extra)
-        rows.append(f"| {xfmt(r['x0'])} | {p} | {r['outcome']} | {g(r['final_norm'])} | {g(r['t_1e-3'])} | {g(r.get('max_abs_u'))} |{cells}")
+        rows.append((f"| {label[1]} " if label else "") + f"| {xfmt(r['x0'])} | {p} | {r['outcome']} | {g(r['final_norm'])} | {g(r['t_1e-3'])} | {g(r.get('max_abs_u'))} |{cells}")
     return "\n".join(rows)
 
 
@@ -51,6 +53,8 @@ inner_lo = max([a for a in lost_angles if a < 0], default=-math.inf)
 inner_hi = min([a for a in lost_angles if a > 0], default=math.inf)
 caught_lo = min(a for a in conv_angles if a > inner_lo)
 caught_hi = max(a for a in conv_angles if a < inner_hi)
+inside = sum(caught_lo <= a <= caught_hi for a in conv_angles)
+fast_pole = min(e[0] for e in S("pendulum_poles")["portraits"][0]["equilibria"][0]["eigenvalues"])
 slow_eigs = f65["portraits"][0]["equilibria"][0]["eigenvalues"][0]
 port65 = f65["portraits"][0]
 port71 = f71["portraits"][0]
@@ -77,16 +81,20 @@ K = (54.3, 67.8, 445.8, 96.8) from its own LMI solution). Ours: K =
 on the linearisation (6.9)–(6.10) (`--linearised`) and on the nonlinear
 pendulum (6.7)–(6.8), with V = xᵀPx of the LMI along the run:
 
-{run_table(lin, (("max dV/dt", "max_Vdot"),))}
-{run_table(non, (("max dV/dt", "max_Vdot"),)).split(chr(10), 2)[2]}
+{run_table(lin, (("max dV/dt", "max_Vdot"),), ("plant", "linearised (6.9)-(6.10)"))}
+{run_table(non, (("max dV/dt", "max_Vdot"),), ("plant", "nonlinear (6.7)-(6.8)")).split(chr(10), 2)[2]}
 
 Agrees: both converge from the thesis's initial state; on the linear plant
 dV/dt stays negative (the LMI's claim); on the nonlinear pendulum too, from
 this state. Initial angles θ(0) (all else 0) that the controller still
 catches on the nonlinear pendulum, from {pb['basins'][0]['samples']} angles
-evenly drawn in [−1.5, 1.5] rad: it converges for θ(0) from {caught_lo:.3f} to
-{caught_hi:.3f} rad ({pb['basins'][0]['converged']} of {pb['basins'][0]['samples']}
-converge, {pb['basins'][0]['diverged']} diverge, {pb['basins'][0]['slow']} slow).
+drawn uniformly in [−1.5, 1.5] rad (seed 1, 20 s): {pb['basins'][0]['converged']}
+converge, {pb['basins'][0]['diverged']} diverge, {pb['basins'][0]['slow']} are slow; the
+caught angles are the interval from {caught_lo:.3f} to {caught_hi:.3f} rad
+({inside} of the {len(conv_angles)} caught angles lie in it), every lost one
+outside it. The linearised closed loop has a pole at {g(fast_pole)} s⁻¹ (the
+eigenvalues at the equilibrium, `runs/state/pendulum_poles`): a stiff loop,
+with max |u| ≈ 1000 at the start.
 The thesis does not simulate the nonlinear loop.
 
 ![Figure 6.2, linearised](figures/state_fig6_2_linear.png)

@@ -3,6 +3,7 @@
 # `tfsim state`, and docs/convex-loops.md written from the runs' summaries.
 # Runs, in runs/state/: the controllers synthesised by tfgen (ctl/), then
 #   fig6_2_linear / fig6_2   the LMI pendulum (Example 6.1) on (6.9)-(6.10) and on (6.7)-(6.8)
+#   pendulum_poles           its equilibrium's eigenvalues (a portrait of one start per side, linearised)
 #   pendulum_basin           the initial angles the LMI controller still catches (nonlinear)
 #   fig6_3 / fig6_4          Examples 6.2 / 6.3 without control: portraits and the exceptional trajectories
 #   fig6_5                   Example 6.4: the portrait and the run from (5, -5)
@@ -32,6 +33,7 @@ run() {  # NAME tfsim-state arguments...
 pend="$ex/pendulum.json --controller $out/ctl/pendulum/pendulum.hpp"
 run fig6_2_linear $pend --linearised --x0 0.1,-2,0.2,-0.4 --t-end 30
 run fig6_2 $pend --x0 0.1,-2,0.2,-0.4 --t-end 30
+run pendulum_poles $pend --linearised --x0 0,0,0,0 --portrait x1=-1:1,x2=-1:1 --portrait-points 1 --t-end 1 --no-plots
 run pendulum_basin $pend --basin x3=-1.5:1.5 --samples 601 --t-end 20 --x0 0,0,0,0
 exc="2,0;2.5,0;4,0;1.9,0;3,0.1;-3,3;5,1;0,-4"
 run fig6_3 $ex/ex6_2.json --portrait x1=-4:4,x2=-4:4 --x0 "$exc" --t-end 30

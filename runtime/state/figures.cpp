@@ -91,11 +91,12 @@ std::string basin_line(const Study& st, std::size_t k, std::vector<std::string>&
   const int ci = 3 + st.box.index[0], ct = 3 + st.system->n();
   const double t_end = st.settings.value("t_end", 0.0);
   return fmt::format(
-      "set output '{0}'\nset title 'basin {1}'\nset xlabel '{2}'\nset ylabel 'time to converge [s]'\n"
+      "set output '{0}'\nset title 'basin{1}'\nset xlabel '{2}'\nset ylabel 'time to converge [s]'\n"
       "plot '{3}' using {4}:($2==0?${5}:1/0) with points pt 7 ps 0.4 lc rgb '#009e73' title 'converged', "
       "'' using {4}:($2==1?{6}:1/0) with points pt 7 ps 0.6 lc rgb '#d00000' title 'diverged (at t_end)', "
       "'' using {4}:($2==2?{6}:1/0) with points pt 7 ps 0.6 lc rgb '#e69f00' title 'slow (at t_end)'\n",
-      png, param_label(*st.system, st.basins[k].p), st.system->problem().states[static_cast<std::size_t>(st.box.index[0])],
+      png, st.basins[k].p.empty() ? "" : " " + param_label(*st.system, st.basins[k].p),
+      st.system->problem().states[static_cast<std::size_t>(st.box.index[0])],
       csv, ci, ct, t_end);
 }
 
@@ -105,13 +106,17 @@ std::string basin(const Study& st, std::size_t k, std::vector<std::string>& figs
   figs.push_back(png);
   const auto& names = st.system->problem().states;
   const int ci = 3 + st.box.index[0], cj = 3 + st.box.index[1];
+  const int ct = 3 + st.system->n();  // converged: coloured by the time to converge
   return fmt::format(
-      "set output '{0}'\nset title 'basin {1}'\nset xlabel '{2}'\nset ylabel '{3}'\n"
-      "plot '{4}' using {5}:($2==0?${6}:1/0) with points pt 7 ps 0.4 lc rgb '#009e73' title 'converged', "
-      "'' using {5}:($2==1?${6}:1/0) with points pt 7 ps 0.6 lc rgb '#d00000' title 'diverged', "
-      "'' using {5}:($2==2?${6}:1/0) with points pt 7 ps 0.6 lc rgb '#e69f00' title 'slow'\n",
-      png, param_label(*st.system, st.basins[k].p), names[static_cast<std::size_t>(st.box.index[0])],
-      names[static_cast<std::size_t>(st.box.index[1])], csv, ci, cj);
+      "set output '{0}'\nset title 'basin{1}: converged (colour: time to converge), diverged, slow'\n"
+      "set xlabel '{2}'\nset ylabel '{3}'\nset cblabel 'time to converge [s]'\nset palette rgb 33,13,10\n"
+      "set key below\n"
+      "plot '{4}' using {5}:($2==0?${6}:1/0):{7} with points pt 7 ps 0.4 lc palette title 'converged', "
+      "'' using {5}:($2==1?${6}:1/0) with points pt 2 ps 0.8 lc rgb '#d00000' title 'diverged', "
+      "'' using {5}:($2==2?${6}:1/0) with points pt 6 ps 0.8 lc rgb '#000000' title 'slow'\n"
+      "set key default\nunset cblabel\n",
+      png, st.basins[k].p.empty() ? "" : " " + param_label(*st.system, st.basins[k].p),
+      names[static_cast<std::size_t>(st.box.index[0])], names[static_cast<std::size_t>(st.box.index[1])], csv, ci, cj, ct);
 }
 
 }  // namespace

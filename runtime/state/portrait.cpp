@@ -47,12 +47,14 @@ Mat jacobian(const System& sys, const std::vector<double>& p, const Vec& x) {
   return J;
 }
 
-// Newton's method from x; false when it does not reach |x'| < 1e-10.
+// Newton's method from x; false when it does not reach |x'| < 1e-10. Two
+// more steps then polish x to rounding (an equilibrium at 0 comes out 0).
 bool newton(const System& sys, const std::vector<double>& p, Vec& x) {
-  for (int it = 0; it < 60; ++it) {
+  int polish = 2;
+  for (int it = 0; it < 60 && polish > 0; ++it) {
     const Vec F = field(sys, p, x);
     if (!F.allFinite()) return false;
-    if (F.norm() < 1e-10) return true;
+    if (F.norm() < 1e-10) --polish;
     const Vec step = jacobian(sys, p, x).fullPivLu().solve(F);
     if (!step.allFinite()) return false;
     x -= step;
@@ -85,7 +87,7 @@ std::vector<Equilibrium> equilibria(const System& sys, const std::vector<double>
       const double slack = 1e-9 * (1 + std::fabs(pl.hi_i - pl.lo_i) + std::fabs(pl.hi_j - pl.lo_j));
       if (x[pl.i] < pl.lo_i - slack || x[pl.i] > pl.hi_i + slack || x[pl.j] < pl.lo_j - slack || x[pl.j] > pl.hi_j + slack)
         continue;
-      for (auto& v : x) v = std::fabs(v) < 1e-12 ? 0.0 : v;  // no "-0" in the report
+      for (auto& v : x) v = std::fabs(v) < 1e-14 ? 0.0 : v;  // no "-0" or 1e-17 in the report
       if (std::none_of(found.begin(), found.end(), [&](const Vec& y) { return (y - x).norm() < 1e-6; }))
         found.push_back(x);
     }
