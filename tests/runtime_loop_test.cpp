@@ -352,3 +352,131 @@ TEST_CASE("reference signals, the reference filter and the output disturbance", 
   CHECK(ds[disturbed.eta0() + 2] == Approx(0.4));  // η̇_3 = −k_3 η_1 + y
   CHECK(ds[disturbed.x0()] == Approx(-1.0 * 0.3));  // ẋ_1 = x_2 − a_2 x_1: the plant sees x_1
 }
+
+namespace {
+
+// Central differences of the loop's right-hand side, Richardson-extrapolated
+// from h and h/2 (h = 1e-5 (1 + |s_j|)): error O(h^4). The law is far from
+// linear at kappa = 2 (∂u/∂η₁ ≈ −1.9e10 at t = 3 s), where plain central
+// differences at h = 1e-6 are off in the third digit.
+Eigen::MatrixXd fd_jacobian(ClosedLoop& loop, const std::vector<double>& s, double t) {
+  const int N = loop.size();
+  Eigen::MatrixXd J(N, N);
+  std::vector<double> a = s, fa(N), fb(N);
+  auto central = [&](int j, double h, int i) {
+    a[j] = s[j] + h, loop.rhs(a.data(), t, fa.data());
+    a[j] = s[j] - h, loop.rhs(a.data(), t, fb.data());
+    a[j] = s[j];
+    return (fa[i] - fb[i]) / (2 * h);
+  };
+  for (int j = 0; j < N; ++j) {
+    const double h = 1e-5 * (1 + std::fabs(s[j]));
+    for (int i = 0; i < N; ++i) J(i, j) = (4 * central(j, h / 2, i) - central(j, h, i)) / 3;
+  }
+  return J;
+}
+
+// max |J - F| over an entry, relative to the largest entry of its row of F.
+double row_error(const std::vector<double>& J, const Eigen::MatrixXd& F, int i, int j) {
+  return std::fabs(J[i * F.cols() + j] - F(i, j)) / (1 + F.row(i).cwiseAbs().maxCoeff());
+}
+
+// States along a run: every `every` seconds of a 4 s RK4 run.
+std::vector<std::pair<double, std::vector<double>>> states_along(ClosedLoop& loop, double every) {
+  SimOptions so;
+  so.method = Method::Adaptive;
+  so.t_end = 4.0;
+  so.sample = every;
+  std::vector<std::pair<double, std::vector<double>>> out;
+  simulate(loop, loop.default_state(), so, [&](const double* s, const Signals& g) {
+    out.emplace_back(g.t, std::vector<double>(s, s + loop.size()));
+  });
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the closed loop's Jacobian by the chain rule agrees with central differences of its rhs", "[runtime][jacobian]") {
+  for (const auto& c : cases())
+    for (double kappa : {0.5, 2.0}) {
+      ClosedLoop loop = make_loop(c, kappa);
+      const int N = loop.size();
+      std::vector<double> J(N * N), dfdt(N);
+      double worst = 0, wt = 0, wJ = 0, wF = 0;
+      int wi = 0, wj = 0;
+      for (const auto& [t, s] : states_along(loop, 0.5)) {
+        loop.jacobian(s.data(), t, J.data(), dfdt.data());
+        const Eigen::MatrixXd F = fd_jacobian(loop, s, t);
+        for (int i = 0; i < N; ++i)
+          for (int j = 0; j < N; ++j) {
+            const double e = row_error(J, F, i, j);
+            if (e > worst) worst = e, wi = i, wj = j, wt = t, wJ = J[i * N + j], wF = F(i, j);
+          }
+      }
+      INFO(c.what << ", kappa = " << kappa << ": worst at d " << loop.state_names()[wi] << " / d " << loop.state_names()[wj]
+                  << " t = " << wt << ": " << wJ << " against " << wF);
+      CHECK(worst < 1e-5);
+    }
+}
+
+TEST_CASE("a wrong Jacobian fails that comparison", "[runtime][jacobian]") {
+  ClosedLoop loop = make_loop(cases()[1], 0.5);
+  const int N = loop.size();
+  const auto states = states_along(loop, 1.0);
+  const auto& [t, s] = states[2];
+  std::vector<double> J(N * N), dfdt(N);
+  loop.jacobian(s.data(), t, J.data(), dfdt.data());
+  const Eigen::MatrixXd F = fd_jacobian(loop, s, t);
+  J[loop.lambda0() * N + loop.x0()] += 1e-3;  // one entry off
+  double worst = 0;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) worst = std::max(worst, row_error(J, F, i, j));
+  CHECK(worst > 1e-5);
+}
+
+namespace {
+
+struct StiffRun {
+  std::vector<double> y;
+  IntegrationResult ir;
+  long long steps = 0;
+};
+
+// y sampled every 10 ms over 4 s on Chapter 5's plant (a1 = 5).
+StiffRun y_of_run(double kappa, Method m, double rtol) {
+  ClosedLoop loop = make_loop(cases()[0], kappa);
+  SimOptions so;
+  so.method = m;
+  so.rtol = rtol, so.atol = rtol * 1e-3;
+  so.sample = 0.01;
+  so.t_end = 4.0;
+  so.jacobian = [&loop](const double* x, double t, double* J, double* d) { loop.jacobian(x, t, J, d); };
+  StiffRun r;
+  const SimResult res = simulate(loop, loop.default_state(), so, [&](const double*, const Signals& g) { r.y.push_back(g.y); });
+  REQUIRE(res.finished);
+  r.steps = res.steps;
+  r.ir = res.integration;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("Rosenbrock with the exact Jacobian gives Dormand-Prince's y(t) to 1e-6", "[runtime][stiff]") {
+  for (double kappa : {0.5, 2.0}) {
+    const StiffRun dp = y_of_run(kappa, Method::Adaptive, 1e-10), ros = y_of_run(kappa, Method::Rosenbrock, 1e-8);
+    REQUIRE(dp.y.size() == ros.y.size());
+    double d = 0;
+    for (std::size_t i = 0; i < dp.y.size(); ++i) d = std::max(d, std::fabs(dp.y[i] - ros.y[i]));
+    INFO("kappa = " << kappa << ": max |y_DP - y_Ros| = " << d << ", steps " << dp.steps << " against " << ros.steps);
+    CHECK(d < 1e-6);
+  }
+}
+
+TEST_CASE("auto switches to Rosenbrock at kappa = 2 and not at kappa = 0.5", "[runtime][stiff]") {
+  const StiffRun slow = y_of_run(0.5, Method::Auto, 1e-9), fast = y_of_run(2.0, Method::Auto, 1e-9);
+  CHECK(slow.ir.used == Method::Adaptive);
+  CHECK(slow.ir.t_switch < 0);
+  CHECK(fast.ir.used == Method::Rosenbrock);
+  CHECK(fast.ir.t_switch >= 0);
+  CHECK(fast.ir.h_switch * fast.ir.lambda_switch > kStiffRatio);
+}

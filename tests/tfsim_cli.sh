@@ -145,7 +145,7 @@ else
 fi
 expect_error "unknown --init state"    "no state"               --init 'foo[1]=1'
 expect_error "unknown --perturb input" "not an input"           --perturb 'eta[9]=1e-7'
-expect_error "bad --integrator"        "rk4 or adaptive"        --integrator euler
+expect_error "bad --integrator"        "auto, adaptive, rosenbrock or rk4"        --integrator euler
 expect_error "rho > n"                 ""                       --n 3 --rho 4
 expect_error "reference omega < 0"     "--ref-omega"            --ref-omega -1
 expect_error "reference omega = 0"     "--ref-omega"            --ref-omega 0
@@ -200,6 +200,25 @@ check "a non-finite run exits 1 (got $RC)" [ "$RC" -eq 1 ]
 check "stderr says which signal is not finite ($(head -c 200 "$tmp/stderr"))" grep -q 'is not finite at t = ' "$tmp/stderr"
 check "trajectory.csv of the non-finite run has no nan or inf" \
   bash -c '! grep -qi "nan\|inf" "$1"' _ "$div/nonfinite/trajectory.csv"
+
+echo "== 3b. a run that cannot go on (issue 14)"
+# The n = rho = 4 loop with the default K(s) = (s + 4)^4: a pole near -1e11 1/s at t = 0. The explicit method
+# with a small --max-steps stops with the diagnosis (the pole, the step and the sampling period it needs).
+stiff=$OUT/stiff
+run_tfsim --n 4 --rho 4 !--known --plant b0=2,a3=1,a2=0,a1=-1,a0=0.5 --gains kappa=0.5 --integrator adaptive \
+  --max-steps 20000 --t-end 30 --out "$stiff"
+check "stopped run exits 1 (got $RC)" [ "$RC" -eq 1 ]
+check "stderr: 'cannot go on: stopped by --max-steps after 20000 steps', the pole (-1.0e+11) and the periods" \
+  grep -q 'cannot go on: stopped by --max-steps after 20000 steps at t = .*pole at -1\.0[0-9]e+11.*explicit method needs h < .*step_rk4 a sampling period below .*--integrator rosenbrock' "$tmp/stderr"
+check "summary.json has \"status\": \"stopped\"" summary_has "$stiff/summary.json" status '"stopped"'
+check "summary.json names the fastest pole" grep -q '"abs": 10[0-9]*\.' "$stiff/summary.json"
+# --max-wall: the same loop stops within the limit (1 s here), whatever the method.
+t0=$(date +%s)
+run_tfsim --n 4 --rho 4 !--known --plant b0=2,a3=1,a2=0,a1=-1,a0=0.5 --gains kappa=0.5 --max-wall 1 --t-end 30 \
+  --out "$OUT/stiff_wall"
+check "--max-wall 1 stops the run with the diagnosis in a few seconds (rc $RC, $(( $(date +%s) - t0 )) s)" \
+  bash -c "[ $RC -eq 1 ] && grep -q 'stopped by --max-wall' '$tmp/stderr' && [ $(( $(date +%s) - t0 )) -lt 20 ]"
+expect_error "--max-steps must be >= 0" "--max-steps and --max-wall must be >= 0" --max-steps -1
 
 echo "== 4. normal run"
 norm=$OUT/normal
@@ -281,7 +300,7 @@ expect_error "--header with --n" "--header and --n contradict" --header "$tmp/id
 expect_error "--header with --known" "--header and --known" --header "$tmp/ideal/tf_n3_m0.hpp" '!--n' '!--rho' --known a1=7
 expect_error "--eps without --report"   "--eps needs --report" --eps 1e-6
 expect_error "--sensitivity-input without --report" "--sensitivity-input needs --report" --sensitivity-input y
-expect_error "--rtol with rk4"          "--rtol needs --integrator adaptive" --integrator rk4 --rtol 1e-6
+expect_error "--rtol with rk4"          "--rtol needs an adaptive --integrator" --integrator rk4 --rtol 1e-6
 expect_error "--seed without random perturbation" "--seed needs --perturb" --seed 3
 expect_error "--rho and --m contradict" "--rho 2 and --m 0" --m 0 --rho 2
 run_tfsim --m 0 '!--rho' --out "$OUT/m0"

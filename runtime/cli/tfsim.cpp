@@ -48,8 +48,8 @@ void check_needs(const Args& a) {
   const bool report = a.has("--report"), rk4 = a.integrator == "rk4";
   needs("--eps", report, "--report sensitivity");
   needs("--sensitivity-input", report, "--report sensitivity");
-  needs("--rtol", !rk4, "--integrator adaptive (RK4 takes fixed steps of --dt)");
-  needs("--atol", !rk4, "--integrator adaptive (RK4 takes fixed steps of --dt)");
+  needs("--rtol", !rk4, "an adaptive --integrator (RK4 takes fixed steps of --dt)");
+  needs("--atol", !rk4, "an adaptive --integrator (RK4 takes fixed steps of --dt)");
   needs("--seed", a.perturb.find(":random") != std::string::npos, "--perturb VAR=EPS:random (it seeds that noise)");
   for (const char* o : {"--n", "--rho", "--m", "--known", "--name"})
     if (a.has("--header") && a.has(o))
@@ -67,7 +67,9 @@ void check_values(const Args& a) {
   if (!(a.t_end > 0) || !(a.dt > 0) || !(a.sample > 0) || !std::isfinite(a.t_end) || !std::isfinite(a.sample))
     throw BadInput("--t-end, --dt, --sample must be finite and > 0");
   if (!(a.rtol > 0) || !(a.atol > 0)) throw BadInput("--rtol and --atol must be > 0");
-  if (a.integrator != "rk4" && a.integrator != "adaptive") throw BadInput("--integrator must be rk4 or adaptive");
+  if (a.integrator != "rk4" && a.integrator != "adaptive" && a.integrator != "rosenbrock" && a.integrator != "auto")
+    throw BadInput("--integrator must be auto, adaptive, rosenbrock or rk4");
+  if (a.max_steps < 0 || !(a.max_wall >= 0)) throw BadInput("--max-steps and --max-wall must be >= 0 (0: no limit)");
   if (a.integrator == "rk4") {
     // The step is the step: --sample is a whole number of steps of --dt.
     const double r = a.sample / a.dt, whole = std::max(1.0, std::round(r));
@@ -205,7 +207,11 @@ int main(int argc, char** argv) {
   app.add_option("--perturb", a.perturb,
                  "VAR=EPS[:const|:random]: add EPS (or fresh noise in [-EPS, EPS], rk4 only) to one input of the law");
   app.add_option("--seed", a.seed, "seed of the random perturbation (default 1)");
-  app.add_option("--integrator", a.integrator, "adaptive (default, Dormand-Prince 5(4)) or rk4 (fixed step)");
+  app.add_option("--integrator", a.integrator,
+                 "auto (default: Dormand-Prince 5(4), Rosenbrock 4(3) once the loop is stiff), adaptive, rosenbrock "
+                 "(with the exact Jacobian) or rk4 (fixed step)");
+  app.add_option("--max-steps", a.max_steps, "stop a run after this many steps, with a diagnosis (default 5e6; 0: none)");
+  app.add_option("--max-wall", a.max_wall, "stop a run after this many seconds of wall time (default 60; 0: none)");
   app.add_option("--dt", a.dt, "RK4 step (--sample must be a whole number of it); first step of the adaptive method (default 1e-3)");
   app.add_option("--rtol", a.rtol, "adaptive: relative tolerance (default 1e-9)");
   app.add_option("--atol", a.atol, "adaptive: absolute tolerance (default 1e-12)");

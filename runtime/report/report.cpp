@@ -25,7 +25,10 @@ std::string g(const json& v) { return v.is_number() ? fmt::format("{}", v.get<do
 std::string kappa_label(const json& run) { return run["kappa"].is_number() ? "κ = " + g(run["kappa"]) : "(gains)"; }
 
 // A run that did not finish (status "diverged") has data up to t_stop and no verdict.
-bool finished(const json& run) { return run.value("status", std::string("ok")) != "diverged"; }
+bool finished(const json& run) {
+  const std::string s = run.value("status", std::string("ok"));
+  return s != "diverged" && s != "stopped";
+}
 
 // The label of a run in a table: "κ = 0.5", or "κ = 0.5 (did not finish)".
 std::string run_label(const json& run) { return kappa_label(run) + (finished(run) ? "" : " (did not finish)"); }

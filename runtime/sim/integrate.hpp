@@ -1,8 +1,13 @@
 // Integration of an ODE system sampled on a time grid, for every runtime:
-// fixed-step classical RK4 (what firmware does) or an adaptive,
-// error-controlled Dormand–Prince 5(4) with dense output (Boost Odeint).
-// The step is the step (RK4 takes exactly dt, and shortens only the step
-// that lands on t_end) and t_end is honoured exactly.
+// fixed-step classical RK4 (what firmware does), an adaptive,
+// error-controlled Dormand–Prince 5(4) with dense output, the stiff
+// Rosenbrock 4(3) (Kaps–Rentrop, odeint's rosenbrock4, with the exact
+// Jacobian of the caller) with dense output, and Auto: Dormand–Prince until
+// its step is held by stability rather than accuracy (h·|λ|max of the
+// Jacobian near the edge of its stability region, 3.3 on the negative real
+// axis), then Rosenbrock (Boost Odeint). The step is the step (RK4 takes
+// exactly dt, and shortens only the step that lands on t_end) and t_end is
+// honoured exactly.
 #pragma once
 
 #include <functional>
@@ -11,7 +16,7 @@
 
 namespace tfgen::rt {
 
-enum class Method { RK4, Adaptive };
+enum class Method { RK4, Adaptive, Rosenbrock, Auto };
 
 const char* method_name(Method m);
 
@@ -19,8 +24,14 @@ const char* method_name(Method m);
 // reached, the steps taken and the current step size.
 using ProgressFn = std::function<void(double t, long long steps, double h)>;
 
+// J = ∂f/∂x (row-major, n × n) and dfdt = ∂f/∂t at (x, t).
+using JacobianFn = std::function<void(const double* x, double t, double* J, double* dfdt)>;
+
 struct IntegratorOptions {
   Method method = Method::Adaptive;
+  JacobianFn jacobian;   // Rosenbrock and Auto need it
+  long long max_steps = 0;  // stop after this many steps (0: no limit)
+  double max_wall = 0;      // stop after this many seconds of wall time (0: no limit)
   double t_end = 20.0;   // honoured exactly
   double dt = 1e-3;      // RK4 step; initial step of the adaptive method
   double rtol = 1e-9, atol = 1e-12;
@@ -53,7 +64,19 @@ struct IntegrationResult {
   bool step_collapsed = false;   // the adaptive step size went to zero
   double t_collapse = 0;
   std::string collapse_message;
+  bool limit_reached = false;    // --max-steps or --max-wall stopped the run
+  std::string limit;             // "max_steps" or "max_wall"
+  double t_limit = 0, h_limit = 0;  // the time reached and the step size then (also at a collapse)
+  std::vector<double> x_limit;   // the state then (also at a collapse)
+  Method used = Method::Adaptive;   // Auto: the method it ended with
+  double t_switch = -1;          // Auto: when it switched to Rosenbrock (-1: never)
+  double h_switch = 0, lambda_switch = 0;  // its step size and |λ|max then
+  long long stiff_steps = 0;     // steps taken by Rosenbrock
 };
+
+// The stability limit of Dormand–Prince 5(4) on the negative real axis:
+// h |λ| ≲ 3.3. Auto switches when h |λ|max stays above kStiffRatio.
+constexpr double kStiffRatio = 2.5;
 
 // Integrates from x(0) = x to t_end. Flush-to-zero is on during the run.
 IntegrationResult integrate(const Rhs& f, std::vector<double> x, const IntegratorOptions& opt, const Visit& visit);

@@ -48,6 +48,15 @@ std::string bounds_caveat(const SimRequest& req, const Plant& plant) {
 
 json integrator_json(const SimOptions& so, const SimResult& res) {
   json j = {{"method", method_name(so.method)}, {"t_end", so.t_end}, {"sample", so.sample}, {"bound", so.bound}};
+  const IntegrationResult& ir = res.integration;
+  j["used"] = method_name(ir.used);
+  if (so.method == Method::Auto)
+    j["switch"] = ir.t_switch < 0 ? json(nullptr)
+                                  : json{{"t", ir.t_switch}, {"h", ir.h_switch}, {"lambda_max", ir.lambda_switch},
+                                         {"h_lambda", ir.h_switch * ir.lambda_switch}};
+  if (ir.stiff_steps > 0) j["rosenbrock_steps"] = ir.stiff_steps;
+  j["max_steps"] = so.max_steps, j["max_wall"] = so.max_wall;
+  if (ir.limit_reached) j["limit_reached"] = {{"limit", ir.limit}, {"t", ir.t_limit}, {"h", ir.h_limit}};
   if (so.method == Method::RK4) {
     j["dt"] = so.dt;
     j["last_step"] = res.last_step > 0 ? json(res.last_step) : json(nullptr);
@@ -59,9 +68,10 @@ json integrator_json(const SimOptions& so, const SimResult& res) {
   return j;
 }
 
-// The status of a run: "diverged", "bound violated" or "ok".
+// The status of a run: "diverged", "stopped" (it could not go on: the step
+// collapsed or a limit was reached), "bound violated" or "ok".
 std::string run_status(const SimResult& res, const json& bounds) {
-  if (!res.finished) return "diverged";
+  if (!res.finished) return res.failed_signal == "step" ? "stopped" : "diverged";
   return bounds["apply"].get<bool>() && !bounds["violated"].empty() ? "bound violated" : "ok";
 }
 
@@ -99,6 +109,7 @@ json summary_json(const SimRequest& req, const Setup& su, const LoadResult& load
                   std::optional<double> kappa, const CaseResult& c) {
   json sum = setting_json(req, su, loaded, loop, kappa, c);
   sum["integrator"] = integrator_json(c.so, c.res);
+  sum["poles"] = c.poles.to_json();
   sum["run"] = {{"t_stop", c.res.t_stop}, {"steps", c.res.steps}, {"evaluations", c.res.evaluations},
                 {"wall_seconds", c.res.wall_seconds},
                 {"sim_seconds_per_wall_second", c.res.wall_seconds > 0 ? c.res.t_stop / c.res.wall_seconds : 0.0}};
@@ -130,7 +141,7 @@ void print_case(const fs::path& dir, const ClosedLoop& loop, const CaseResult& c
   const std::string status = c.summary["status"];
   const RunStats& st = c.stats;
   std::printf("%s: %s, t = %g s, |y-yr|inf = %.3g (t >= %g s: %s), |u|inf = %.3g, V0 = %.4g, V increased: %s\n",
-              dir.string().c_str(), status == "ok" ? "ok" : status == "diverged" ? "DIVERGED" : "BOUND VIOLATED",
+              dir.string().c_str(), status == "ok" ? "ok" : status == "diverged" ? "DIVERGED" : status == "stopped" ? "STOPPED" : "BOUND VIOLATED",
               c.res.t_stop, m["e_inf"].get<double>(), st.tail_from,
               st.e_inf_tail < 0 ? "n/a" : fmt::format("{:.3g}", st.e_inf_tail).c_str(), m["u_inf"].get<double>(),
               st.V0, st.V_increased ? "yes" : "no");
@@ -148,6 +159,11 @@ void print_case(const fs::path& dir, const ClosedLoop& loop, const CaseResult& c
 // The stderr line of a run that did not end well, and its exit status.
 int report_outcome(const fs::path& dir, const CaseResult& c) {
   const std::string status = c.summary["status"];
+  if (status == "stopped") {
+    std::fprintf(stderr, "tfsim: cannot go on: %s (output so far kept in %s)\n", c.res.failure.c_str(),
+                 dir.string().c_str());
+    return 1;
+  }
   if (status == "diverged") {
     std::fprintf(stderr, "tfsim: diverged: %s (output so far kept in %s)%s\n", c.res.failure.c_str(),
                  dir.string().c_str(),
@@ -166,7 +182,13 @@ int report_outcome(const fs::path& dir, const CaseResult& c) {
 
 // Integrates one loop, writing trajectory.csv and feeding the hook.
 void integrate(const SimRequest& req, ClosedLoop& loop, const fs::path& dir, RunHook* hook, CaseResult& c) {
-  if (req.integrator == "rk4") c.so.method = Method::RK4;
+  c.so.method = req.integrator == "rk4"          ? Method::RK4
+                : req.integrator == "adaptive"   ? Method::Adaptive
+                : req.integrator == "rosenbrock" ? Method::Rosenbrock
+                                                 : Method::Auto;
+  c.so.jacobian = [&loop](const double* x, double t, double* J, double* d) { loop.jacobian(x, t, J, d); };
+  c.so.max_steps = req.max_steps, c.so.max_wall = req.max_wall;
+  c.poles = PoleRecorder(req.t_end, req.sample);
   c.so.t_end = req.t_end, c.so.dt = req.dt, c.so.rtol = req.rtol, c.so.atol = req.atol, c.so.sample = req.sample;
   c.so.bound = req.bound;
   Progress progress(!req.quiet && progress_terminal(), dir.string(), req.t_end);
@@ -183,9 +205,24 @@ void integrate(const SimRequest& req, ClosedLoop& loop, const fs::path& dir, Run
     }
     c.stats.add(loop, x, g);
     csv.write(x, g);
+    c.s_end.assign(x, x + loop.size());
+    c.poles.observe(loop, x, g.t);
     if (hook) hook->observe(x, g.t);
   });
   csv.flush();
+  const IntegrationResult& ir = c.res.integration;
+  if (ir.limit_reached || ir.step_collapsed) {  // a run that could not go on: why
+    const std::string why = ir.limit_reached ? fmt::format("stopped by --{} after {} steps", ir.limit == "max_steps" ? "max-steps" : "max-wall", ir.steps)
+                                             : "the step size collapsed";
+    const double t = ir.limit_reached ? ir.t_limit : ir.t_collapse;
+    c.res.finished = false;
+    c.res.failed_signal = "step";
+    c.res.failed_time = t;
+    c.res.failure = stiffness_diagnosis(loop, ir.x_limit.data(), t, ir.h_limit, why, ir.used == Method::Rosenbrock);
+    c.poles.finish(loop, ir.x_limit.data(), t);
+  } else {
+    c.poles.finish(loop, c.s_end.data(), c.res.t_stop);
+  }
 }
 
 }  // namespace

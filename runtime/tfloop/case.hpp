@@ -5,6 +5,7 @@
 #pragma once
 
 #include "sim/compile.hpp"
+#include "tfloop/poles.hpp"
 #include "tfloop/record.hpp"
 #include "tfloop/setup.hpp"
 #include "tfloop/simulate.hpp"
@@ -32,7 +33,8 @@ struct CaseResult {
   SimOptions so;
   SimResult res;
   RunStats stats;
-  std::vector<double> s0;
+  PoleRecorder poles;            // the closed-loop poles along the run (summary.json "poles")
+  std::vector<double> s0, s_end;  // the first and the last state visited
   nlohmann::json summary;  // summary.json
   nlohmann::json hook;     // what the hook returned, or null
   int exit_status = 0;     // 0 ok, 1 diverged or a bound violated

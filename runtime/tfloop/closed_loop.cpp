@@ -105,6 +105,7 @@ ClosedLoop::ClosedLoop(const Controller& ctl, Plant plant, std::vector<int> unkn
   out_.assign(ctl_.out.size(), 0.0);
   out_clean_.assign(ctl_.out.size(), 0.0);
   names_ = make_state_names(n, qq, ref_.order());
+  init_jacobian();
 }
 
 

@@ -92,6 +92,13 @@ class ClosedLoop {
 
   // ds = f(t, s); evaluates the control law once.
   void rhs(const double* s, double t, double* ds);
+  // J = ∂(ds/dt)/∂s (row-major, size() × size()) and dfdt = ∂(ds/dt)/∂t at
+  // (t, s), by the chain rule (jacobian.cpp): the controller's ∂out/∂in (its
+  // generated jacobian, else central differences of eval) through the slots,
+  // and the loop's linear parts (plant, K-filters, reference filter) exactly.
+  void jacobian(const double* s, double t, double* J, double* dfdt);
+  // Whether jacobian() uses the controller's generated jacobian.
+  bool exact_jacobian() const;
   // Signals at (t, s); V uses the true θ. observe_into reuses g's buffers
   // (no allocation once g has been filled: the sampling path).
   Signals observe(const double* s, double t);
@@ -116,6 +123,8 @@ class ClosedLoop {
   void eval(const double* s, double t, bool perturbed, double* out);
   void powers(const double* v, Eigen::MatrixXd& out) const;  // [v, A0 v, ..., A0^n v]
   void x_hat(Eigen::VectorXd& xh) const;  // (2.14) x̂ = ξ + Ωᵀθ, from eta_pow_, lam_pow_
+  void init_jacobian();                    // the linear parts and the slot map of jacobian()
+  void law_jacobian(const double* in, double* jc);  // ∂out/∂in, N_OUT × N_IN
 
   Controller ctl_;
   Plant plant_;
@@ -138,6 +147,12 @@ class ClosedLoop {
   std::vector<int> s_yr_, s_eta_, s_lambda_, s_theta_, o_theta_dot_, o_z_;
   std::size_t evals_ = 0;
   std::vector<std::string> names_;
+  // jacobian(): the state entry each input slot reads (-1: none), the plant
+  // x' = Ap x + bp u, the reference filter r' = Ar r + br r(t), workspace.
+  std::vector<int> in_state_;
+  Eigen::MatrixXd Ap_, Ar_;
+  Eigen::VectorXd bp_, br_;
+  std::vector<double> jc_, jin_, jout_;
 };
 
 // P A0 + A0ᵀ P = −I (Kronecker form); A0 Hurwitz.

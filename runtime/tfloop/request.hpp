@@ -17,7 +17,9 @@ struct SimRequest {
   std::vector<std::string> plants;  // --plant, once or several times
   std::string gains, k, init, perturb, reference = "step", disturbance;
   bool trajectory_init = false, allow_nmp = false, no_plots = false, quiet = false;
-  std::string integrator = "adaptive";
+  std::string integrator = "auto";   // rk4, adaptive, rosenbrock, auto
+  long long max_steps = 5000000;     // a run that needs more stops with a diagnosis (0: no limit)
+  double max_wall = 60;              // seconds of wall time per run (0: no limit)
   double dt = 1e-3, rtol = 1e-9, atol = 1e-12, t_end = 20, sample = 0.01, bound = 1e6;
   std::optional<double> tail_from;  // default 0.75 t_end
   double ref_xi = 0.7, ref_omega = 4.9;

@@ -47,6 +47,7 @@ SimResult simulate(ClosedLoop& loop, std::vector<double> s, const SimOptions& op
       integrate([&loop](const double* x, double t, double* dx) { loop.rhs(x, t, dx); }, std::move(s), opt, visit);
   res.steps = ir.steps;
   res.last_step = ir.last_step;
+  res.integration = ir;
   if (ir.step_collapsed) {
     res.finished = false;
     res.failed_signal = "step";

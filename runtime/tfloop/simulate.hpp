@@ -26,6 +26,7 @@ struct SimResult {
   double last_step = 0;     // RK4: the shortened step that ends at t_end (0: none)
   std::size_t evaluations = 0;
   double wall_seconds = 0;
+  IntegrationResult integration;  // the integrator's own account (method used, limits)
 };
 
 // Called at every time of the SampleGrid with the state and signals.
