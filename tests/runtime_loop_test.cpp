@@ -480,3 +480,37 @@ TEST_CASE("auto switches to Rosenbrock at kappa = 2 and not at kappa = 0.5", "[r
   CHECK(fast.ir.t_switch >= 0);
   CHECK(fast.ir.h_switch * fast.ir.lambda_switch > kStiffRatio);
 }
+
+#include "tfloop/sampling.hpp"
+
+TEST_CASE("the predicted sampling limits of step_euler and step_rk4 are within 20 % of the bisection's",
+          "[runtime][sampling]") {
+  // The bisection over whole 20 s runs of the firmware loop (bench/embedded_limits, docs/embedded.md):
+  // plant (cases 0, 1: a1 = 5, -1), kappa, Euler and RK4 in double, then in float. For kappa = 1 the
+  // bisection brackets the limit only: between 4.5e-4 and 5e-4 s, both steps (the middle is taken).
+  struct Row { int plant; double kappa, euler, rk4, euler_f, rk4_f; };
+  const Row rows[] = {{0, 0.5, 1.47e-3, 1.45e-3, 1.47e-3, 1.44e-3}, {0, 1.0, 4.75e-4, 4.75e-4, 4.75e-4, 4.75e-4},
+                      {0, 2.0, 1.77e-5, 1.81e-5, 1.77e-5, 1.81e-5}, {1, 0.5, 1.65e-3, 1.65e-3, 1.63e-3, 1.65e-3},
+                      {1, 2.0, 2.61e-5, 2.57e-5, 2.60e-5, 2.56e-5}};
+  for (const Row& r : rows) {
+    ClosedLoop loop = make_loop(cases()[r.plant], r.kappa);
+    SimOptions so;
+    so.method = Method::Auto;
+    so.jacobian = [&loop](const double* x, double t, double* J, double* d) { loop.jacobian(x, t, J, d); };
+    so.t_end = 20.0;
+    so.sample = 0.05;
+    so.rtol = 1e-7, so.atol = 1e-10;
+    std::vector<std::pair<double, std::vector<double>>> states;
+    const SimResult res = simulate(loop, loop.default_state(), so, [&](const double* s, const Signals& g) {
+      states.emplace_back(g.t, std::vector<double>(s, s + loop.size()));
+    });
+    REQUIRE(res.finished);
+    const double euler = sampling_limit(loop, states, FirmwareStep::Euler), rk4 = sampling_limit(loop, states, FirmwareStep::Rk4);
+    INFO(cases()[r.plant].what << ", kappa = " << r.kappa << ": predicted Euler " << euler << " (bisection " << r.euler
+                               << "), RK4 " << rk4 << " (bisection " << r.rk4 << ")");
+    CHECK(std::fabs(euler / r.euler - 1) < 0.2);
+    CHECK(std::fabs(rk4 / r.rk4 - 1) < 0.2);
+    CHECK(std::fabs(euler / r.euler_f - 1) < 0.2);
+    CHECK(std::fabs(rk4 / r.rk4_f - 1) < 0.2);
+  }
+}

@@ -1,7 +1,7 @@
 # The tuning-functions closed loop of spec section 5 (thesis Chapters 2, 5):
 # plant, K-filters, reference, V and the bounds, its runs and figures.
 add_library(tfgen_tfloop STATIC
-  plant.cpp reference.cpp closed_loop.cpp jacobian.cpp poles.cpp simulate.cpp record.cpp options.cpp figures.cpp
+  plant.cpp reference.cpp closed_loop.cpp jacobian.cpp poles.cpp sampling.cpp simulate.cpp record.cpp options.cpp figures.cpp
   source.cpp setup.cpp case.cpp)
 target_link_libraries(tfgen_tfloop PUBLIC tfgen_sim)
 target_compile_options(tfgen_tfloop PRIVATE -Wall -Wextra)
