@@ -22,9 +22,11 @@
 
 #include "tfloop/closed_loop.hpp"
 #include "tfloop/options.hpp"
+#include "tfloop/sampling.hpp"
 #include "tfloop/record.hpp"
 #include "tfloop/simulate.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -167,6 +169,33 @@ FloatError float_error(double a1, double kappa, double dt) {
   return e;
 }
 
+// The limit predicted from the Jacobian (tfloop/sampling.hpp): one 20 s run of
+// the continuous loop (auto), its states every 0.05 s, the one-period map.
+double predicted(double a1, double kappa, tfgen::rt::FirmwareStep step) {
+  using namespace tfgen::rt;
+  const Controller ctl = TFGEN_LINKED_CONTROLLER(bench_emb_d);
+  char plant_text[64];
+  std::snprintf(plant_text, sizeof plant_text, "b0=1,a2=1,a1=%.17g", a1);
+  Reference ref;
+  ref.D = thesis_reference_filter(3);
+  ref.r = parse_signal("step");
+  ClosedLoop loop(ctl, parse_plant(plant_text, 3, 0, {{3, 0.0}}), {0, 1, 2},
+                  kappa_gains(default_filter_gains(3), 3, 3, kappa), ref);
+  SimOptions so;
+  so.method = Method::Auto;
+  so.jacobian = [&loop](const double* x, double t, double* J, double* d) { loop.jacobian(x, t, J, d); };
+  so.t_end = 20.0, so.sample = 0.05, so.rtol = 1e-7, so.atol = 1e-10;
+  std::vector<std::pair<double, std::vector<double>>> states;
+  simulate(loop, loop.default_state(), so, [&](const double* x, const Signals& g) {
+    states.emplace_back(g.t, std::vector<double>(x, x + loop.size()));
+  });
+  return sampling_limit(loop, states, step);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -205,6 +234,22 @@ int main(int argc, char** argv) {
       }
     }
   }
+  // The limit predicted from the Jacobian against the bisection, with the time each takes.
+  std::printf("\n| plant | kappa | step | predicted (Jacobian) | time | bisection | time | predicted / bisection | time ratio |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (double a1 : a1s)
+    for (double kappa : {0.5, 1.0, 2.0})
+      for (bool euler : {true, false}) {
+        auto t0 = std::chrono::steady_clock::now();
+        const double p = predicted(a1, kappa, euler ? tfgen::rt::FirmwareStep::Euler : tfgen::rt::FirmwareStep::Rk4);
+        const double tp = seconds_since(t0);
+        t0 = std::chrono::steady_clock::now();
+        const Limit L = find_limit([&](double dt) { return firmware(a1, kappa, dt, euler, false); }, 2e-6, 2e-2);
+        const double tb = seconds_since(t0);
+        std::printf("| a1 = %g | %g | %s | %.3g s | %.2f s | %.3g s | %.1f s | %.3f | %.0fx |\n", a1, kappa,
+                    euler ? "step_euler" : "step_rk4", p, tp, L.dt, tb, p / L.dt, tb / tp);
+        std::fflush(stdout);
+      }
   // Float against double, κ sweep, at half the double RK4 step's limit.
   std::printf("\n| plant | kappa | dt [s] | max abs(u_f - u_d) / max abs(u_d) | float eval alone | max abs(y_f - y_d) |"
               " max abs(y - yr), t >= 15 s: double | float |\n");

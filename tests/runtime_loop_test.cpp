@@ -486,12 +486,12 @@ TEST_CASE("auto switches to Rosenbrock at kappa = 2 and not at kappa = 0.5", "[r
 TEST_CASE("the predicted sampling limits of step_euler and step_rk4 are within 20 % of the bisection's",
           "[runtime][sampling]") {
   // The bisection over whole 20 s runs of the firmware loop (bench/embedded_limits, docs/embedded.md):
-  // plant (cases 0, 1: a1 = 5, -1), kappa, Euler and RK4 in double, then in float. For kappa = 1 the
-  // bisection brackets the limit only: between 4.5e-4 and 5e-4 s, both steps (the middle is taken).
+  // plant (cases 0, 1: a1 = 5, -1), kappa, Euler and RK4 in double, then in float (kappa = 1: double only,
+  // float's limits are within 1 % of double's at kappa = 0.5 and 2).
   struct Row { int plant; double kappa, euler, rk4, euler_f, rk4_f; };
-  const Row rows[] = {{0, 0.5, 1.47e-3, 1.45e-3, 1.47e-3, 1.44e-3}, {0, 1.0, 4.75e-4, 4.75e-4, 4.75e-4, 4.75e-4},
+  const Row rows[] = {{0, 0.5, 1.47e-3, 1.45e-3, 1.47e-3, 1.44e-3}, {0, 1.0, 4.68e-4, 4.68e-4, 4.68e-4, 4.68e-4},
                       {0, 2.0, 1.77e-5, 1.81e-5, 1.77e-5, 1.81e-5}, {1, 0.5, 1.65e-3, 1.65e-3, 1.63e-3, 1.65e-3},
-                      {1, 2.0, 2.61e-5, 2.57e-5, 2.60e-5, 2.56e-5}};
+                      {1, 1.0, 5.70e-4, 5.70e-4, 5.70e-4, 5.70e-4}, {1, 2.0, 2.61e-5, 2.57e-5, 2.60e-5, 2.56e-5}};
   for (const Row& r : rows) {
     ClosedLoop loop = make_loop(cases()[r.plant], r.kappa);
     SimOptions so;

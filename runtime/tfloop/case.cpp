@@ -1,4 +1,5 @@
 #include "tfloop/case.hpp"
+#include "tfloop/sampling.hpp"
 
 #include "sim/poly.hpp"
 #include "sim/progress.hpp"
@@ -110,6 +111,7 @@ json summary_json(const SimRequest& req, const Setup& su, const LoadResult& load
   json sum = setting_json(req, su, loaded, loop, kappa, c);
   sum["integrator"] = integrator_json(c.so, c.res);
   sum["poles"] = c.poles.to_json();
+  sum["sampling_limits"] = c.sampling;
   sum["run"] = {{"t_stop", c.res.t_stop}, {"steps", c.res.steps}, {"evaluations", c.res.evaluations},
                 {"wall_seconds", c.res.wall_seconds},
                 {"sim_seconds_per_wall_second", c.res.wall_seconds > 0 ? c.res.t_stop / c.res.wall_seconds : 0.0}};
@@ -152,6 +154,10 @@ void print_case(const fs::path& dir, const ClosedLoop& loop, const CaseResult& c
               apply ? "" : fmt::format(" (not theorems here: {})", bj["not_applicable"].get<std::string>()).c_str(),
               bound_text("||z||_2", b[0], apply).c_str(), bound_text("||z||_inf", b[1], apply).c_str(),
               bound_text("||z||_inf", b[2], apply).c_str(), bound_text("||theta~||_inf", b[3], apply).c_str());
+  if (!c.sampling.is_null())
+    std::printf("  firmware: largest stable sampling period %.3g s (step_euler), %.3g s (step_rk4); fastest pole %.3g 1/s\n",
+                c.sampling["step_euler"].get<double>(), c.sampling["step_rk4"].get<double>(),
+                c.poles.fastest_pole().real());
   std::printf("  files: %s/trajectory.csv, summary.json%s\n", dir.string().c_str(),
               plots ? ", y_yr.png, u.png, z.png, V.png" : "");
 }
@@ -178,6 +184,17 @@ int report_outcome(const fs::path& dir, const CaseResult& c) {
     return 1;
   }
   return 0;
+}
+
+// The largest stable period of the firmware steps (tfloop/sampling.hpp) at
+// the states the poles were taken at; null for a run that did not finish.
+json sampling_json(ClosedLoop& loop, const PoleRecorder& poles, bool finished) {
+  if (!finished || poles.states().empty()) return nullptr;
+  return {{"step_euler", sampling_limit(loop, poles.states(), FirmwareStep::Euler)},
+          {"step_rk4", sampling_limit(loop, poles.states(), FirmwareStep::Rk4)},
+          {"states", poles.states().size()},
+          {"note", "the largest control period at which NAME_step's step (u, y, y_r held over it) keeps this run's "
+                   "loop stable, from its Jacobian at these states (docs/embedded.md)"}};
 }
 
 // Integrates one loop, writing trajectory.csv and feeding the hook.
@@ -223,6 +240,7 @@ void integrate(const SimRequest& req, ClosedLoop& loop, const fs::path& dir, Run
   } else {
     c.poles.finish(loop, c.s_end.data(), c.res.t_stop);
   }
+  c.sampling = sampling_json(loop, c.poles, c.res.finished);
 }
 
 }  // namespace

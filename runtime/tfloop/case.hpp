@@ -34,6 +34,7 @@ struct CaseResult {
   SimResult res;
   RunStats stats;
   PoleRecorder poles;            // the closed-loop poles along the run (summary.json "poles")
+  nlohmann::json sampling;       // the firmware steps' sampling limits, or null
   std::vector<double> s0, s_end;  // the first and the last state visited
   nlohmann::json summary;  // summary.json
   nlohmann::json hook;     // what the hook returned, or null

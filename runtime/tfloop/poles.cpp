@@ -44,6 +44,7 @@ void PoleRecorder::observe(ClosedLoop& loop, const double* s, double t) {
   if (k_++ % every_ != 0) return;
   const Poles p = closed_loop_poles(loop, s, t);
   if (p.empty()) return;
+  states_.emplace_back(t, std::vector<double>(s, s + loop.size()));
   note(p, t);
   double slowest = -INFINITY;
   for (const auto& l : p) slowest = std::max(slowest, l.real());

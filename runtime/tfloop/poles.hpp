@@ -35,6 +35,8 @@ class PoleRecorder {
   // The fastest pole seen and when.
   std::complex<double> fastest_pole() const { return fastest_; }
   double fastest_time() const { return t_fastest_; }
+  // The states at which the poles were taken (for the sampling limits).
+  const std::vector<std::pair<double, std::vector<double>>>& states() const { return states_; }
 
  private:
   long long every_ = 1, k_ = 0;
@@ -43,6 +45,7 @@ class PoleRecorder {
   double t_final_ = 0;
   std::complex<double> fastest_{0, 0};
   double t_fastest_ = 0;
+  std::vector<std::pair<double, std::vector<double>>> states_;
   void note(const Poles& p, double t);
 };
 
