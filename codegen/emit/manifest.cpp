@@ -1,7 +1,5 @@
 #include "emit/manifest.hpp"
 
-#include <nlohmann/json.hpp>
-
 namespace tfgen {
 
 std::map<std::string, std::string> manifest_values(const Slots& slots, const Emitted& e) {
@@ -15,6 +13,12 @@ std::map<std::string, std::string> manifest_values(const Slots& slots, const Emi
   stats["ops"]["total"] = ops.total();
   const auto dump = [](const ordered_json& j) { return j.dump(); };
   return {{"in", dump(slots.in)}, {"par", dump(slots.par)}, {"out", dump(slots.out)}, {"stats", dump(stats)}};
+}
+
+nlohmann::ordered_json jacobian_json(const Slots& slots, const Emitted& j) {
+  nlohmann::ordered_json nonzeros = nlohmann::ordered_json::array();
+  for (const auto& [k, i] : j.nonzeros) nonzeros.push_back({k, i});
+  return {{"rows", slots.out}, {"cols", slots.in}, {"nonzeros", nonzeros}, {"ops", j.body.ops.total()}};
 }
 
 }  // namespace tfgen

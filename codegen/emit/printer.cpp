@@ -137,6 +137,15 @@ class Printer {
 
 PrintedBody print_body(const Program& program, const Slots& slots, const ScalarStyle& style,
                        const std::string& indent) {
+  std::vector<Target> targets;
+  for (std::size_t i = 0; i < program.outputs.size(); ++i)
+    targets.push_back({"out[" + std::to_string(i) + "]", slots.out[i]});
+  return print_body(program, slots, style, targets, indent);
+}
+
+PrintedBody print_body(const Program& program, const Slots& slots, const ScalarStyle& style,
+                       const std::vector<Target>& targets, const std::string& indent) {
+  if (targets.size() != program.outputs.size()) throw std::logic_error("print_body: one target per output");
   PrintedBody b;
   Printer pr(program, slots, style);
   for (std::uint32_t v : program.used_vars) {
@@ -150,8 +159,8 @@ PrintedBody print_body(const Program& program, const Slots& slots, const ScalarS
     b.temps += fmt::format("{}const {} t{} = {};\n", indent, style.type, i,
                            pr.inline_expr(program.temps[i], false));
   for (std::size_t i = 0; i < program.outputs.size(); ++i)
-    b.outs += fmt::format("{}out[{}] = {};  // {}\n", indent, i, pr.expr(program.outputs[i]),
-                          slots.out[i]);
+    b.outs += fmt::format("{}{} = {};  // {}\n", indent, targets[i].lhs, pr.expr(program.outputs[i]),
+                          targets[i].comment);
   b.ops = pr.ops_;
   b.temp_count = program.temps.size();
   return b;

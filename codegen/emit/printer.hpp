@@ -5,6 +5,7 @@
 #include "emit/slots.hpp"
 
 #include <string>
+#include <vector>
 
 namespace tfgen {
 
@@ -43,7 +44,17 @@ std::string local_name(const std::string& slot);
 // A rational printed as a literal that round-trips through the scalar type.
 std::string literal(const Rational& r, const ScalarStyle& style);
 
+// One assignment per output of the program: `lhs = ...;  // comment`.
+struct Target {
+  std::string lhs, comment;
+};
+
+// The body of eval: the outputs assigned to out[0], out[1], ... (comments:
+// the slot names).
 PrintedBody print_body(const Program& program, const Slots& slots, const ScalarStyle& style,
                        const std::string& indent = "  ");
+// The same with the targets given, one per program output.
+PrintedBody print_body(const Program& program, const Slots& slots, const ScalarStyle& style,
+                       const std::vector<Target>& targets, const std::string& indent = "  ");
 
 }  // namespace tfgen

@@ -19,6 +19,11 @@ std::string join_quoted(const std::vector<std::string>& xs) {
   return s;
 }
 
+// d out[k] / d in[i]: the comment of a Jacobian entry.
+std::string partial_name(const Slots& slots, std::size_t k, std::size_t i) {
+  return "d " + slots.out[k] + " / d " + slots.in[i];
+}
+
 }  // namespace
 
 ScalarStyle scalar_style(const Variant& variant) {
@@ -57,6 +62,30 @@ Emitted emit(Unit& unit, const Variant& variant) {
   return emit(unit.dag(), unit.slots(), unit.outputs(), variant);
 }
 
+Emitted emit_jacobian(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant) {
+  std::vector<NodeId> entries;
+  std::vector<Target> targets;
+  Emitted e;
+  for (std::size_t k = 0; k < outputs.size(); ++k)
+    for (std::size_t i = 0; i < slots.in.size(); ++i) {
+      const NodeId d = dag.diff(outputs[k], slots.in_var(i));
+      if (dag.is_zero(d)) continue;
+      entries.push_back(d);
+      targets.push_back({"jac[" + std::to_string(k * slots.in.size() + i) + "]", partial_name(slots, k, i)});
+      e.nonzeros.emplace_back(k, i);
+    }
+  e.reachable_nodes = dag.reachable(entries).size();
+  const Program program = lower(dag, entries);  // adds sub-product nodes to the DAG
+  e.body = print_body(program, slots, scalar_style(variant), targets);
+  e.scalar = scalar_style(variant).type;
+  e.dag_nodes = dag.size();
+  return e;
+}
+
+Emitted emit_jacobian(Unit& unit, const Variant& variant) {
+  return emit_jacobian(unit.dag(), unit.slots(), unit.outputs(), variant);
+}
+
 std::map<std::string, std::string> values(const Slots& slots, const Emitted& e) {
   return {
       {"in_list", join(slots.in)},
@@ -74,6 +103,18 @@ std::map<std::string, std::string> values(const Slots& slots, const Emitted& e) 
       {"reads", e.body.reads},
       {"body", e.body.temps},
       {"outs", e.body.outs},
+  };
+}
+
+std::map<std::string, std::string> values_jacobian(const Slots& slots, const Emitted& j) {
+  return {
+      {"n_jac", std::to_string(slots.out.size() * slots.in.size())},
+      {"jac_ops", std::to_string(j.body.ops.total())},
+      {"jac_temps", std::to_string(j.body.temp_count)},
+      {"jac_nonzeros", std::to_string(j.nonzeros.size())},
+      {"jac_reads", j.body.reads},
+      {"jac_body", j.body.temps},
+      {"jac_outs", j.body.outs},
   };
 }
 

@@ -10,6 +10,9 @@
 //   unit.output("u", -(k1 * x1));
 //   const Emitted e = emit(unit, {Lang::C, Scalar::Float});
 //   const std::string text = render(my_template, values(unit.slots(), e));
+//
+// emit_jacobian() and values_jacobian() do the same for jacobian(in, par,
+// jac), the derivatives of every output with respect to every input.
 #pragma once
 
 #include "emit/dag.hpp"
@@ -19,6 +22,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tfgen {
@@ -56,16 +60,28 @@ class Unit {
 };
 
 struct Emitted {
-  PrintedBody body;                 // reads, temporaries, out[] assignments, ops
+  PrintedBody body;                 // reads, temporaries, out[] (or jac[]) assignments, ops
   std::string scalar;               // the slot type, "double" or "float"
   std::size_t dag_nodes = 0;        // nodes in the whole DAG, after lowering
   std::size_t reachable_nodes = 0;  // nodes the outputs use, before lowering
+  // emit_jacobian only: the (k, i) whose ∂out[k]/∂in[i] is not identically
+  // zero in the DAG, row-major; exactly the jac[] entries the body assigns.
+  std::vector<std::pair<std::size_t, std::size_t>> nonzeros;
 };
 
 // Lowers `outputs` (one node per slots.out, in slot order; adds sub-product
 // nodes to `dag`) and prints them in `variant`.
 Emitted emit(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant);
 Emitted emit(Unit& unit, const Variant& variant);
+
+// The Jacobian of the same outputs with respect to every input slot,
+// J[k][i] = ∂out[k]/∂in[i] (parameters held fixed), by the DAG's memoised
+// derivatives (they share nodes with the outputs), lowered and printed as
+// eval is. The body assigns jac[k * N_IN + i] for the nonzero entries only:
+// the caller zeroes jac first. Adds derivative and sub-product nodes to `dag`;
+// call it after emit() (whose code it leaves unchanged).
+Emitted emit_jacobian(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant);
+Emitted emit_jacobian(Unit& unit, const Variant& variant);
 
 // The template values every eval needs:
 //   in_list, par_list, out_list     slot names, comma-separated
@@ -74,5 +90,11 @@ Emitted emit(Unit& unit, const Variant& variant);
 //   scalar, ops, temps              slot type, operation and temporary counts
 //   reads, body, outs               the printed body of eval
 std::map<std::string, std::string> values(const Slots& slots, const Emitted& emitted);
+
+// The template values of jacobian(in, par, jac), from emit_jacobian:
+//   n_jac                              N_OUT · N_IN, the size of jac
+//   jac_ops, jac_temps, jac_nonzeros   operation, temporary and nonzero counts
+//   jac_reads, jac_body, jac_outs      the printed body of jacobian
+std::map<std::string, std::string> values_jacobian(const Slots& slots, const Emitted& jacobian);
 
 }  // namespace tfgen
