@@ -48,6 +48,7 @@ struct Args {
   std::string sensitivity, k_text, format = "text";
   bool degrees_only = false, no_leading = false;
   std::string lang = "cpp", scalar = "double", step;
+  bool jacobian = false;
 };
 
 void add_options(CLI::App& app, Args& a) {
@@ -69,6 +70,9 @@ void add_options(CLI::App& app, Args& a) {
                  "step(state, y, yr, par, dt), one control period by forward Euler or RK4\n"
                  "with y, yr and u held; euler or rk4 is what step() uses, both are\n"
                  "always there as step_euler and step_rk4 (e.g. --step rk4)");
+  app.add_flag("--jacobian", a.jacobian,
+               "also write jacobian(in, par, jac) into the header (C: NAME_jacobian): d out[k] / d in[i]\n"
+               "at jac[k * N_IN + i], and its sparsity pattern into the manifest (e.g. --jacobian)");
   app.add_flag("--stats", a.stats, "print generation statistics as one JSON line on stdout, including the\noperation count of u and the update laws alone (e.g. --stats); not with --sensitivity");
   app.add_option("--sensitivity", a.sensitivity,
                  "analyse the control law's sensitivity to one input (spec section 6): eta1 or\n"
@@ -125,6 +129,7 @@ tfgen::OutputOptions output_options(const CLI::App& app, const Args& a) {
   if (a.step == "euler") output.step = tfgen::StepMethod::Euler;
   else if (a.step == "rk4") output.step = tfgen::StepMethod::RK4;
   else if (given(app, "--step")) throw SpecError("--step '" + a.step + "' is not 'euler' or 'rk4'");
+  output.jacobian = a.jacobian;
   return output;
 }
 
@@ -140,7 +145,7 @@ void check_needs_sensitivity(const CLI::App& app) {
 // have no effect, and the analysis is of the ideal design only.
 void check_sensitivity_combination(const CLI::App& app, const Args& a, tfgen::DesignKind kind) {
   if (!given(app, "--sensitivity")) return;
-  for (const char* o : {"--lang", "--scalar", "--step"})
+  for (const char* o : {"--lang", "--scalar", "--step", "--jacobian"})
     if (given(app, o)) throw SpecError(std::string(o) + " applies to the controller, not to --sensitivity");
   if (given(app, "--stats"))
     throw SpecError("--stats and --sensitivity: --stats reports a controller's generation, which --sensitivity does not run");
@@ -295,6 +300,12 @@ int run_sensitivity(const tfgen::Spec& spec, const std::vector<cln::cl_RA>& k, c
   return 0;
 }
 
+// --stats with --jacobian: its operation count and nonzero entries.
+std::string jacobian_stats(const tfgen::Generated& g, const tfgen::OutputOptions& output) {
+  if (!output.jacobian) return "";
+  return fmt::format(", \"jacobian_ops\": {}, \"jacobian_nonzeros\": {}", g.jacobian_ops.total(), g.jacobian_nonzeros);
+}
+
 int run_generate(const tfgen::Spec& spec, const tfgen::OutputOptions& output, const Args& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const tfgen::Generated g = tfgen::generate(spec, output);
@@ -305,9 +316,9 @@ int run_generate(const tfgen::Spec& spec, const tfgen::OutputOptions& output, co
     std::printf(
         "{\"name\": \"%s\", \"n\": %d, \"rho\": %d, \"seconds\": %.4f, \"dag_nodes\": %zu, "
         "\"temporaries\": %zu, \"ops\": %ld, \"adds\": %ld, \"muls\": %ld, \"ops_u_update\": %ld, "
-        "\"header_bytes\": %zu}\n",
+        "\"header_bytes\": %zu%s}\n",
         spec.name.c_str(), spec.n, spec.rho(), secs, g.reachable_nodes, g.temps, g.ops.total(), g.ops.adds,
-        g.ops.muls, control.total(), g.header.size());
+        g.ops.muls, control.total(), g.header.size(), jacobian_stats(g, output).c_str());
   }
   return 0;
 }

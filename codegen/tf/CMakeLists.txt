@@ -8,7 +8,9 @@ set(TFGEN_TEMPLATES
   ${PROJECT_SOURCE_DIR}/templates/sensitivity.hpp.in
   ${PROJECT_SOURCE_DIR}/templates/controller.h.in
   ${PROJECT_SOURCE_DIR}/templates/step.hpp.in
-  ${PROJECT_SOURCE_DIR}/templates/step.h.in)
+  ${PROJECT_SOURCE_DIR}/templates/step.h.in
+  ${PROJECT_SOURCE_DIR}/templates/jacobian.hpp.in
+  ${PROJECT_SOURCE_DIR}/templates/jacobian.h.in)
 # tfgen_add_controller (cmake/tfgenAddController.cmake) and the install rules
 # (cmake/install.cmake) read the list from here.
 set_property(GLOBAL PROPERTY TFGEN_TEMPLATE_FILES ${TFGEN_TEMPLATES})

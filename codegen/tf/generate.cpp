@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cctype>
+#include <optional>
 
 namespace tfgen {
 namespace {
@@ -30,13 +31,26 @@ std::string upper(std::string s) {
 
 std::string design_name(const Spec& spec) { return spec.design == DesignKind::Robust ? "robust" : "ideal"; }
 
-// NAME.hpp (C: NAME.h): the core's eval body in the controller template.
-std::string render_header(const Design& d, const OutputOptions& opt, const Emitted& e) {
+// jacobian(in, par, jac) of the header: the core's Jacobian body in
+// templates/jacobian.hpp.in (C: jacobian.h.in); the function variables of
+// the robust design are computed before it, as in eval.
+std::string render_jacobian(const Design& d, const OutputOptions& opt, const Emitted& j) {
+  std::map<std::string, std::string> v = values_jacobian(d.layout, j);
+  v["jac_reads"] += d.aux_code;
+  v["name"] = d.spec.name;
+  v["scalar"] = j.scalar;
+  return render(template_text(opt.lang == Lang::C ? "jacobian.h.in" : "jacobian.hpp.in"), v);
+}
+
+// NAME.hpp (C: NAME.h): the core's eval body in the controller template, and
+// jacobian() when there is `j` (--jacobian).
+std::string render_header(const Design& d, const OutputOptions& opt, const Emitted& e, const Emitted* j) {
   const Spec& spec = d.spec;
   const Layout& L = d.layout;
   const bool c = opt.lang == Lang::C;
   std::map<std::string, std::string> v = values(L, e);
   v["reads"] += d.aux_code;
+  v["jacobian"] = j ? render_jacobian(d, opt, *j) : "";
   v.insert({
       {"name", spec.name},
       {"version", TFGEN_VERSION},
@@ -52,8 +66,9 @@ std::string render_header(const Design& d, const OutputOptions& opt, const Emitt
   return render(template_text(c ? "controller.h.in" : "controller.hpp.in"), v);
 }
 
-// NAME.json (spec section 7): the core's slots and statistics, and θ.
-std::string render_manifest(const Design& d, const Emitted& e) {
+// NAME.json (spec section 7): the core's slots and statistics, and θ; the
+// Jacobian's sparsity pattern when there is `j` (--jacobian).
+std::string render_manifest(const Design& d, const Emitted& e, const Emitted* j) {
   const Spec& spec = d.spec;
   const Layout& L = d.layout;
   using nlohmann::ordered_json;
@@ -77,6 +92,7 @@ std::string render_manifest(const Design& d, const Emitted& e) {
       {"q", std::to_string(L.q)},
       {"design", dump(design_name(spec))},
       {"theta", dump(theta)},
+      {"jacobian", j ? ",\n  \"jacobian\": " + dump(jacobian_json(L, *j)) : ""},
   });
   return render(template_text("manifest.json.in"), v);
 }
@@ -96,6 +112,7 @@ std::string canonical_command(const Spec& spec, const OutputOptions& opt, bool w
   if (opt.lang == Lang::C) cmd += " --lang c";
   if (opt.scalar == Scalar::Float) cmd += " --scalar float";
   if (with_step && opt.step != StepMethod::None) cmd += opt.step == StepMethod::Euler ? " --step euler" : " --step rk4";
+  if (!with_step && opt.jacobian) cmd += " --jacobian";
   return cmd;
 }
 
@@ -108,6 +125,8 @@ Generated generate(const Design& d, const OutputOptions& opt) {
   if (!d.aux_code.empty() && (opt.lang != Lang::Cpp || opt.scalar != Scalar::Double))
     throw SpecError("--lang c and --scalar float are not available for --design robust yet");
   const Emitted e = emit(*d.dag, d.layout, d.out, opt);  // adds sub-product nodes to the DAG
+  std::optional<Emitted> j;  // after eval's: its code stays as without --jacobian
+  if (opt.jacobian) j = emit_jacobian(*d.dag, d.layout, d.out, opt);
   const bool c = opt.lang == Lang::C;
 
   Generated g;
@@ -117,12 +136,13 @@ Generated generate(const Design& d, const OutputOptions& opt) {
   g.reachable_nodes = e.reachable_nodes;
   g.temps = e.body.temp_count;
   g.ops = e.body.ops;
-  g.header = render_header(d, opt, e);
+  if (j) g.jacobian_ops = j->body.ops, g.jacobian_nonzeros = j->nonzeros.size();
+  g.header = render_header(d, opt, e, j ? &*j : nullptr);
   if (opt.step != StepMethod::None) {
     g.step_file = spec.name + (c ? "_step.h" : "_step.hpp");
     g.step = render_step(d, opt);
   }
-  g.manifest = render_manifest(d, e);
+  g.manifest = render_manifest(d, e, j ? &*j : nullptr);
   return g;
 }
 

@@ -20,6 +20,8 @@ struct OutputOptions : Variant {
   // Not None: also write NAME_step.hpp (C: NAME_step.h) with the State,
   // init, step_euler, step_rk4 and step (= the method given).
   StepMethod step = StepMethod::None;
+  // Also jacobian(in, par, jac) in the header and "jacobian" in the manifest.
+  bool jacobian = false;
 };
 
 struct Generated {
@@ -30,11 +32,14 @@ struct Generated {
   std::size_t reachable_nodes = 0;         // nodes the outputs use
   std::size_t temps = 0;
   OpCount ops;
+  OpCount jacobian_ops;                    // zero unless OutputOptions::jacobian
+  std::size_t jacobian_nonzeros = 0;
 };
 
 // The canonical command line that regenerates these files. The output
 // options appear only when they differ from the default; --step only with
-// `with_step` (the controller header does not depend on it).
+// `with_step` (the controller header does not depend on it), --jacobian only
+// without (the step file does not depend on it).
 std::string canonical_command(const Spec& spec);
 std::string canonical_command(const Spec& spec, const OutputOptions& opt, bool with_step);
 
