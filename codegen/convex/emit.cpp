@@ -3,6 +3,7 @@
 #include "convex/poly.hpp"
 
 #include "convex/templates.hpp"
+#include "emit/manifest.hpp"
 #include "emit/render.hpp"
 #include "emit/unit.hpp"
 #include "emit/write.hpp"
@@ -10,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include <optional>
 #include <stdexcept>
 
 namespace tfgen::convex {
@@ -47,6 +49,13 @@ std::string variant_flags(const Variant& v) {
   return std::string(v.lang == Lang::C ? " --lang c" : "") + (v.scalar == Scalar::Float ? " --scalar float" : "");
 }
 
+// jacobian() of the header (templates/jacobian.hpp.in, C: jacobian.h.in).
+std::string jacobian_text(const ControllerCode& c, const Slots& S, const Emitted& j) {
+  std::map<std::string, std::string> v = values_jacobian(S, j);
+  v.insert({{"name", c.name}, {"scalar", j.scalar}});
+  return render(convex_template_text(c.variant.lang == Lang::C ? "jacobian.h.in" : "jacobian.hpp.in"), v);
+}
+
 // PAR_NAMES of the C++ header: a null pointer when there are no parameters.
 std::string par_names_cpp(const ControllerCode& c) {
   if (c.param_names.empty()) return "constexpr const char* const* PAR_NAMES = nullptr;  // no parameters";
@@ -81,10 +90,14 @@ EmittedFiles emit_controller(const ControllerCode& c) {
   S.par = c.param_names;
   S.out = c.input_names;
   const Emitted em = emit(dag, S, outs, c.variant);
+  std::optional<Emitted> jac;  // after eval's: its code stays as without --jacobian
+  if (c.jacobian) jac = emit_jacobian(dag, S, outs, c.variant);
   const bool in_c = c.variant.lang == Lang::C;
   std::map<std::string, std::string> v = values(S, em);
   if (S.par.empty()) v["par_list"] = "(none)";
-  v.insert({{"name", c.name}, {"kind", c.kind}, {"version", TFGEN_VERSION}, {"command", c.command + variant_flags(c.variant)},
+  v["jacobian"] = jac ? jacobian_text(c, S, *jac) : "";
+  const std::string command = c.command + variant_flags(c.variant) + (c.jacobian ? " --jacobian" : "");
+  v.insert({{"name", c.name}, {"kind", c.kind}, {"version", TFGEN_VERSION}, {"command", command},
             {"certified", c.certified}, {"law_note", c.kind == "lmi" ? " = K x" : " = c(x)/a(x)"},
             {"guard", upper("TFGEN_" + c.name + (in_c ? "_H" : "_HPP"))}, {"par_names_decl", par_names_cpp(c)},
             {"par_name_body", par_names_c(c)}});
@@ -99,6 +112,7 @@ EmittedFiles emit_controller(const ControllerCode& c) {
   m["scalar"] = em.scalar;
   for (const auto& [k, val] : c.manifest.items()) m[k] = val;
   m["ops"] = em.body.ops.total();
+  if (jac) m["jacobian"] = jacobian_json(S, *jac);
   f.files.emplace_back(c.name + ".json", m.dump(2) + "\n");
   return f;
 }

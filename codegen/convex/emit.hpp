@@ -22,13 +22,15 @@ struct ControllerCode {
   std::string command, certified;           // for the header's comment
   nlohmann::ordered_json manifest;          // everything but name, generator, kind
   Variant variant;                          // --lang, --scalar
+  bool jacobian = false;                    // --jacobian: also jacobian(in, par, jac) = du/dx
 };
 
 struct EmittedFiles {
   std::vector<std::pair<std::string, std::string>> files;  // (file name, bytes)
 };
 
-// NAME.hpp (C: NAME.h) and NAME.json; deterministic bytes.
+// NAME.hpp (C: NAME.h) and NAME.json; deterministic bytes. With
+// `jacobian`, the header has jacobian() and the manifest its "jacobian".
 EmittedFiles emit_controller(const ControllerCode& c);
 
 // Writes every file or none (temporary files renamed at the end).

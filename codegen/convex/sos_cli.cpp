@@ -26,6 +26,7 @@ struct SosArgs {
   std::string file, out = ".", check, certificate;
   int digits = 5;
   Variant variant;
+  bool jacobian = false;
   bool stats = false;
 };
 
@@ -227,6 +228,7 @@ int run_synthesis(const Problem& pr, const SosArgs& a) {
   if (exact) std::printf("proved: %s\n", chk.claim.c_str());
   ControllerCode code = density_code(pr, s, cert, "tfgen sos " + a.file, exact, chk.claim);
   code.variant = a.variant;
+  code.jacobian = a.jacobian;
   EmittedFiles f = emit_controller(code);
   f.files.emplace_back(pr.name + ".certificate.json", cert.dump(2) + "\n");
   write_files(a.out, f);
@@ -269,6 +271,7 @@ int run_sos(int argc, char** argv) {
   add_variant_options(app, va);
   if (const auto rc = parse_subcommand(app, argc, argv)) return *rc;
   a.variant = variant_of(app, va);
+  a.jacobian = va.jacobian;
   if (!a.certificate.empty()) refuse_variant(app, "--certificate");
   if (!a.check.empty()) refuse_variant(app, "--check");
   if (a.stats && (!a.check.empty() || !a.certificate.empty()))

@@ -23,6 +23,8 @@ void add_variant_options(CLI::App& app, VariantArgs& a) {
                                    "functions prefixed NAME_) (e.g. --lang c)");
   app.add_option("--scalar", a.scalar, "double (default) or float: the type of every slot, float literals and\n"
                                        "float math functions throughout (e.g. --scalar float)");
+  app.add_flag("--jacobian", a.jacobian, "also emit jacobian(in, par, jac): du[k]/dx[i] at jac[k * N_IN + i], and\n"
+                                         "its sparsity pattern in the manifest (docs/generator.md)");
   app.add_option("--step", a.step, "not available: u(x) is a static state feedback (an error if given)");
 }
 
@@ -38,7 +40,7 @@ Variant variant_of(const CLI::App& app, const VariantArgs& a) {
 }
 
 void refuse_variant(const CLI::App& app, const std::string& what) {
-  for (const char* o : {"--lang", "--scalar"})
+  for (const char* o : {"--lang", "--scalar", "--jacobian"})
     if (given(app, o))
       throw InputError(std::string(o) + " shapes an emitted controller and " + what +
                        " writes none (it has no effect there)");

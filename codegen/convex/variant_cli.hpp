@@ -1,4 +1,4 @@
-// --lang, --scalar and --step of tfgen lmi|sos, with the rules of tfgen's
+// --lang, --scalar, --jacobian and --step of tfgen lmi|sos, with the rules of tfgen's
 // other options: a bad value or an option without effect is an error that
 // says what it needs.
 #pragma once
@@ -18,6 +18,7 @@ std::optional<int> parse_subcommand(CLI::App& app, int argc, char** argv);
 
 struct VariantArgs {
   std::string lang = "cpp", scalar = "double", step;
+  bool jacobian = false;  // --jacobian (ControllerCode::jacobian)
 };
 
 void add_variant_options(CLI::App& app, VariantArgs& a);
@@ -26,7 +27,7 @@ void add_variant_options(CLI::App& app, VariantArgs& a);
 // (u(x) is a static state feedback: there is nothing to step).
 Variant variant_of(const CLI::App& app, const VariantArgs& a);
 
-// --lang and --scalar shape an emitted controller: an error when the command
+// --lang, --scalar and --jacobian shape an emitted controller: an error when the command
 // (`what`, e.g. "--check") writes none.
 void refuse_variant(const CLI::App& app, const std::string& what);
 
