@@ -1,5 +1,5 @@
 // A generated controller as the runtime sees it: the sizes and slot names of
-// the spec section 7 contract and a pointer to its eval. The controller comes
+// the spec section 7 contract and a pointer to its eval (and jacobian). The controller comes
 // either from a shared object compiled and loaded at run time (compile.hpp)
 // or from a header linked at build time (TFGEN_LINKED_CONTROLLER below).
 #pragma once
@@ -16,6 +16,9 @@ struct Controller {
   int n = 0, m = 0, rho = 0, q = 0;
   std::vector<std::string> in, par, out;  // slot names, in slot order
   EvalFn eval = nullptr;
+  // jacobian(in, par, jac) of a header generated with --jacobian:
+  // jac[k * in.size() + i] = d out[k] / d in[i]; null when the header has none.
+  EvalFn jacobian = nullptr;
 
   // Index of a slot by name; throws std::runtime_error naming the slot.
   int in_slot(const std::string& slot) const;
@@ -36,7 +39,8 @@ std::vector<std::string> names(const char* const (&a)[K]) {
 
 // Builds a Controller from a generated header included in this translation
 // unit, e.g. `#include "tf_n3_m0_a0.hpp"` then
-// `tfgen::rt::Controller c = TFGEN_LINKED_CONTROLLER(tf_n3_m0_a0);`.
+// `tfgen::rt::Controller c = TFGEN_LINKED_CONTROLLER(tf_n3_m0_a0);`
+// (jacobian left null).
 #define TFGEN_LINKED_CONTROLLER(NS)                                                              \
   ::tfgen::rt::Controller {                                                                      \
     #NS, NS::N, NS::M, NS::RHO, NS::Q, ::tfgen::rt::detail::names(NS::IN_NAMES),                 \
