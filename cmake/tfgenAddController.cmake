@@ -1,6 +1,6 @@
 # tfgen_add_controller(NAME N <n> (RHO <rho> | M <m>) [KNOWN a0=0 ...]
 #                      [LANG cpp|c] [SCALAR double|float] [STEP rk4|euler]
-#                      [OUTPUT_DIR <dir>])
+#                      [JACOBIAN] [OUTPUT_DIR <dir>])
 #
 # Runs tfgen at build time and gives an INTERFACE target NAME whose include
 # directory holds the generated files:
@@ -8,15 +8,16 @@
 #   and NAME.json (the manifest).
 # NAME is also the namespace (C++) or the prefix (C). KNOWN takes one or more
 # entries (a0=0 b1=5/2, or a0=0,b1=5/2). STEP is what step() calls; both
-# step_euler and step_rk4 are always generated. OUTPUT_DIR defaults to
-# ${CMAKE_CURRENT_BINARY_DIR}/tfgen/NAME.
+# step_euler and step_rk4 are always generated. JACOBIAN passes --jacobian:
+# the header also has jacobian(in, par, jac) (C: NAME_jacobian). OUTPUT_DIR
+# defaults to ${CMAKE_CURRENT_BINARY_DIR}/tfgen/NAME.
 #
 # The generation depends on the tfgen executable and its templates, so a new
 # tfgen (or a changed template) regenerates and nothing else does. For C,
 # the target links libm when the platform has one.
 #
 # tfgen_add_controller(NAME PROBLEM <file.json> KIND lmi|sos
-#                      [LANG cpp|c] [SCALAR double|float] [OUTPUT_DIR <dir>])
+#                      [LANG cpp|c] [SCALAR double|float] [JACOBIAN] [OUTPUT_DIR <dir>])
 #
 # The same for a convex-synthesis problem file (docs/convex.md): runs
 # `tfgen lmi|sos FILE` at build time; NAME must be the file's "name" (checked
@@ -70,7 +71,7 @@ endfunction()
 
 # tfgen_add_controller(NAME PROBLEM ... KIND ...): the convex form.
 function(_tfgen_add_convex_controller name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "PROBLEM;KIND;LANG;SCALAR;OUTPUT_DIR" "")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "JACOBIAN" "PROBLEM;KIND;LANG;SCALAR;OUTPUT_DIR" "")
   foreach(opt N RHO M KNOWN STEP)
     if(opt IN_LIST arg_UNPARSED_ARGUMENTS)
       message(FATAL_ERROR "tfgen_add_controller(${name}): ${opt} does not apply to a PROBLEM file "
@@ -109,10 +110,14 @@ function(_tfgen_add_convex_controller name)
   if(arg_KIND STREQUAL "sos")
     list(APPEND outputs ${dir}/${name}.certificate.json)
   endif()
+  set(jacobian "")
+  if(arg_JACOBIAN)
+    set(jacobian --jacobian)
+  endif()
   # tfgen checks LANG and SCALAR itself (one line naming the option).
   add_custom_command(
     OUTPUT ${outputs}
-    COMMAND ${command} ${arg_KIND} ${problem} --lang ${arg_LANG} --scalar ${arg_SCALAR} --out ${dir}
+    COMMAND ${command} ${arg_KIND} ${problem} --lang ${arg_LANG} --scalar ${arg_SCALAR} ${jacobian} --out ${dir}
     DEPENDS ${depends} ${problem}
     COMMENT "tfgen ${arg_KIND}: synthesising ${name} (${arg_LANG}, ${arg_SCALAR})"
     VERBATIM)
@@ -128,7 +133,7 @@ function(tfgen_add_controller name)
     _tfgen_add_convex_controller(${name} ${ARGN})
     return()
   endif()
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "N;RHO;M;LANG;SCALAR;STEP;OUTPUT_DIR" "KNOWN")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "JACOBIAN" "N;RHO;M;LANG;SCALAR;STEP;OUTPUT_DIR" "KNOWN")
   if(arg_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "tfgen_add_controller(${name}): unknown arguments: ${arg_UNPARSED_ARGUMENTS}")
   endif()
@@ -170,6 +175,9 @@ function(tfgen_add_controller name)
     list(APPEND args --known ${known})
   endif()
   list(APPEND args --name ${name} --lang ${arg_LANG} --scalar ${arg_SCALAR} --step ${arg_STEP} --out ${dir})
+  if(arg_JACOBIAN)
+    list(APPEND args --jacobian)
+  endif()
 
   if(arg_LANG STREQUAL "c")
     set(ext h)
