@@ -33,6 +33,9 @@ foreach(c IN LISTS TFGEN_TEST_CASES)
   if(known)
     list(APPEND args --known ${known})
   endif()
+  if(id MATCHES "^(n3_m0_a0|n4_m2|n2_m1)$")  # the closed loops of runtime_loop_test: the exact Jacobian (issue 14)
+    list(APPEND args --jacobian)
+  endif()
   add_custom_command(OUTPUT ${gen_dir}/case_${id}.hpp ${gen_dir}/case_${id}.json
     COMMAND $<TARGET_FILE:tfgen> ${args}
     DEPENDS tfgen VERBATIM)

@@ -52,12 +52,12 @@ ClosedLoop make_loop(const LoopCase& c, double kappa = 0.5, Perturbation p = {})
 // The plants of issue 3. θ = [b_m..b_0, a_{n-1}..a_0].
 std::vector<LoopCase> cases() {
   return {
-      {"Chapter 5, stable (a1 = 5)", TFGEN_LINKED_CONTROLLER(case_n3_m0_a0), "b0=1,a2=1,a1=5", {{3, 0.0}}, ""},
-      {"Chapter 5, unstable (a1 = -1)", TFGEN_LINKED_CONTROLLER(case_n3_m0_a0), "b0=1,a2=1,a1=-1", {{3, 0.0}}, ""},
+      {"Chapter 5, stable (a1 = 5)", TFGEN_LINKED_CONTROLLER_WITH_JACOBIAN(case_n3_m0_a0), "b0=1,a2=1,a1=5", {{3, 0.0}}, ""},
+      {"Chapter 5, unstable (a1 = -1)", TFGEN_LINKED_CONTROLLER_WITH_JACOBIAN(case_n3_m0_a0), "b0=1,a2=1,a1=-1", {{3, 0.0}}, ""},
       // (s² + 3s + 2) / (s⁴ + s³ + 2s² − s + 3): open-loop unstable, minimum phase.
-      {"n = 4, m = 2", TFGEN_LINKED_CONTROLLER(case_n4_m2), "b2=1,b1=3,b0=2,a3=1,a2=2,a1=-1,a0=3", {}, "20,150,500,625"},
+      {"n = 4, m = 2", TFGEN_LINKED_CONTROLLER_WITH_JACOBIAN(case_n4_m2), "b2=1,b1=3,b0=2,a3=1,a2=2,a1=-1,a0=3", {}, "20,150,500,625"},
       // (s + 2) / (s² − s + 2): open-loop unstable, minimum phase; K(s) = (s + 1)².
-      {"n = 2, m = 1", TFGEN_LINKED_CONTROLLER(case_n2_m1), "b1=1,b0=2,a1=-1,a0=2", {}, "2,1"},
+      {"n = 2, m = 1", TFGEN_LINKED_CONTROLLER_WITH_JACOBIAN(case_n2_m1), "b1=1,b0=2,a1=-1,a0=2", {}, "2,1"},
   };
 }
 

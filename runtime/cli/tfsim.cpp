@@ -109,7 +109,9 @@ ControllerSource controller_source(const Args& a, Generation& gen) {
   } catch (const tfgen::SpecError& e) {
     throw BadInput(e.what());
   }
-  gen.files = tfgen::generate(*gen.spec);
+  tfgen::OutputOptions opt;
+  opt.jacobian = true;  // the exact Jacobian: poles, sampling limits, Rosenbrock (docs/runtime.md)
+  gen.files = tfgen::generate(*gen.spec, opt);
   const std::string header = (fs::path(a.out) / "controller" / gen.files->header_file).string();
   return source_from_manifest(header, json::parse(gen.files->manifest));
 }

@@ -47,3 +47,11 @@ std::vector<std::string> names(const char* const (&a)[K]) {
         ::tfgen::rt::detail::names(NS::PAR_NAMES), ::tfgen::rt::detail::names(NS::OUT_NAMES),   \
         [](const double* i, const double* p, double* o) { NS::eval(i, p, o); }                   \
   }
+
+// The same for a header generated with --jacobian: jacobian set too.
+#define TFGEN_LINKED_CONTROLLER_WITH_JACOBIAN(NS)                                                 \
+  [] {                                                                                            \
+    ::tfgen::rt::Controller c = TFGEN_LINKED_CONTROLLER(NS);                                      \
+    c.jacobian = [](const double* i, const double* p, double* j) { NS::jacobian(i, p, j); };     \
+    return c;                                                                                     \
+  }()

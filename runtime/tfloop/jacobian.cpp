@@ -44,10 +44,14 @@ void ClosedLoop::init_jacobian() {
   jout_.assign(2 * ctl_.out.size(), 0.0);
 }
 
-bool ClosedLoop::exact_jacobian() const { return false; }
+bool ClosedLoop::exact_jacobian() const { return ctl_.jacobian != nullptr; }
 
-// ∂out/∂in by central differences of eval (h = 1e-6 (1 + |in_i|)).
+// ∂out/∂in: the generated jacobian, else central differences of eval (h = 1e-6 (1 + |in_i|)).
 void ClosedLoop::law_jacobian(const double* in, double* jc) {
+  if (ctl_.jacobian) {
+    ctl_.jacobian(in, par_.data(), jc);
+    return;
+  }
   const std::size_t ni = ctl_.in.size(), no = ctl_.out.size();
   std::copy(in, in + ni, jin_.begin());
   for (std::size_t i = 0; i < ni; ++i) {
