@@ -189,9 +189,11 @@ int report_outcome(const fs::path& dir, const CaseResult& c) {
 // The largest stable period of the firmware steps (tfloop/sampling.hpp) at
 // the states the poles were taken at; null for a run that did not finish.
 json sampling_json(ClosedLoop& loop, const PoleRecorder& poles, bool finished) {
-  if (!finished || poles.states().empty()) return nullptr;
-  return {{"step_euler", sampling_limit(loop, poles.states(), FirmwareStep::Euler)},
-          {"step_rk4", sampling_limit(loop, poles.states(), FirmwareStep::Rk4)},
+  if (!finished || poles.states().empty() || !(std::abs(poles.fastest_pole()) > 0)) return nullptr;
+  // The search brackets the explicit limit of the fastest pole, 2.785/|λ|max, by 10^±3.
+  const double hi = 1e3 * kRk4Limit / std::abs(poles.fastest_pole()), lo = 1e-6 * hi;
+  return {{"step_euler", sampling_limit(loop, poles.states(), FirmwareStep::Euler, lo, hi)},
+          {"step_rk4", sampling_limit(loop, poles.states(), FirmwareStep::Rk4, lo, hi)},
           {"states", poles.states().size()},
           {"note", "the largest control period at which NAME_step's step (u, y, y_r held over it) keeps this run's "
                    "loop stable, from its Jacobian at these states (docs/embedded.md)"}};
