@@ -3,6 +3,8 @@
 // the calls into runtime/state.
 #include "cli/state_cli.hpp"
 
+#include "cli/parse_cli.hpp"
+
 #include "convex/plant.hpp"
 #include "convex/problem.hpp"
 #include "emit/numbers.hpp"
@@ -341,16 +343,7 @@ int state_main(int argc, char** argv) {
   app.add_option("--out", a.out, "output directory")->required();
   app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR, $XDG_CACHE_HOME/tfgen or ~/.cache/tfgen)");
   app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::string msg = e.what();
-    if (const auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
-    std::fprintf(stderr, "tfsim state: error: %s\n", msg.c_str());
-    return 2;
-  }
+  if (const int rc = parse_command_line(app, argc, argv, "tfsim state"); rc >= 0) return rc;
   try {
     return run(a, command_line("tfsim state", argc, argv));
   } catch (const BadInput& e) {

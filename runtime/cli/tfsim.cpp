@@ -7,6 +7,7 @@
 // building`); this file is the command line.
 #include "cli/building_cli.hpp"
 #include "cli/state_cli.hpp"
+#include "cli/parse_cli.hpp"
 #include "report/session.hpp"
 #include "sim/parse.hpp"
 #include "tfloop/case.hpp"
@@ -231,16 +232,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", a.out, "output directory")->required();
   app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR, $XDG_CACHE_HOME/tfgen or ~/.cache/tfgen)");
   app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::string msg = e.what();
-    if (const auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
-    std::fprintf(stderr, "tfsim: error: %s\n", msg.c_str());
-    return 2;
-  }
+  if (const int rc = parse_command_line(app, argc, argv, "tfsim"); rc >= 0) return rc;
   if (tail->count() > 0) a.tail_from = tail_from;
   for (const CLI::Option* o : app.get_options())
     if (o->count() > 0) a.given.insert(o->get_name());
