@@ -90,6 +90,16 @@ endforeach()
 string(APPEND robust_registry "namespace tfgen_test {\nstruct RobustCase {\n  const char* id;\n  int n, rho;\n  const char* known;\n  void (*eval)(const double*, const double*, double*) noexcept;\n  int n_in, n_par, n_out;\n};\ninline const RobustCase kRobustCases[] = {\n${robust_table}};\n}\n")
 file(WRITE ${gen_dir}/robust_cases.hpp.new "${robust_registry}")
 configure_file(${gen_dir}/robust_cases.hpp.new ${gen_dir}/robust_cases.hpp COPYONLY)
+# Two headers with jacobian() (--jacobian), for compile_warnings (g++ and clang++).
+foreach(c "n3_m0_jac|--n;3;--rho;3" "r_n4_m2_jac|--n;4;--rho;2;--design;robust")
+  string(REPLACE "|" ";" f "${c}")
+  list(GET f 0 id)
+  list(SUBLIST f 1 -1 args)
+  add_custom_command(OUTPUT ${gen_dir}/case_${id}.hpp ${gen_dir}/case_${id}.json
+    COMMAND $<TARGET_FILE:tfgen> ${args} --jacobian --name case_${id} --out ${gen_dir}
+    DEPENDS tfgen VERBATIM)
+  list(APPEND gen_headers ${gen_dir}/case_${id}.hpp)
+endforeach()
 add_custom_target(test_headers DEPENDS ${gen_headers})
 
 add_executable(tfgen_tests
@@ -101,14 +111,17 @@ add_executable(tfgen_tests
   hand_test.cpp
   sensitivity_test.cpp
   robust_test.cpp
-  func_test.cpp)
+  func_test.cpp
+  jacobian_test.cpp)
 add_dependencies(tfgen_tests test_headers)
 target_include_directories(tfgen_tests PRIVATE ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tfgen_tests PRIVATE tfgen_emit tfgen_tf Catch2::Catch2 ${CMAKE_DL_LIBS})
 # sensitivity_test runs the tfgen binary (--format json); func_test compiles
-# emitted code with the project's compilers and dlopens it.
+# emitted code with the project's compilers and dlopens it; jacobian_test
+# does both (tfgen --jacobian, tfgen sos|lmi examples/convex/... --jacobian).
 target_compile_definitions(tfgen_tests PRIVATE TFGEN_TFGEN="$<TARGET_FILE:tfgen>"
-  TFGEN_TEST_CXX="${CMAKE_CXX_COMPILER}" TFGEN_TEST_CC="${CMAKE_C_COMPILER}")
+  TFGEN_TEST_CXX="${CMAKE_CXX_COMPILER}" TFGEN_TEST_CC="${CMAKE_C_COMPILER}"
+  TFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The generated code is compiled with the optimiser off: it is large and the
 # test checks numbers, not speed.
 set_source_files_properties(eval_test.cpp sensitivity_test.cpp robust_test.cpp PROPERTIES COMPILE_OPTIONS "-O1")
@@ -139,6 +152,9 @@ set(TFGEN_GROUND_MOTIONS "${PROJECT_SOURCE_DIR}/../shared/data/ground-motions" C
 if(NOT EXISTS "${TFGEN_GROUND_MOTIONS}/RSN15_KERN_TAF021.AT2")
   message(WARNING "TFGEN_GROUND_MOTIONS=${TFGEN_GROUND_MOTIONS} has no PEER records: the building tests will fail")
 endif()
+# runtime_compile_test: a header with jacobian() (tfgen --jacobian, here through
+# tfgen_add_controller's JACOBIAN), loaded and linked.
+tfgen_add_controller(rt_jac N 3 RHO 3 KNOWN a0=0 JACOBIAN)
 add_executable(tfgen_runtime_tests main_test.cpp runtime_compile_test.cpp runtime_loop_test.cpp
   runtime_sensitivity_test.cpp ground_motion_test.cpp building_test.cpp building_loop_test.cpp)
 # runtime_sensitivity_test runs the tfsim binary (--report sensitivity).
@@ -146,8 +162,9 @@ add_dependencies(tfgen_runtime_tests test_headers tfsim)
 target_include_directories(tfgen_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/generated ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 # ... and the tfgen binary (the closed form of nu_{1,J}); HighPrecisionLaw is in tfgen_report.
 add_dependencies(tfgen_runtime_tests tfgen)
-target_link_libraries(tfgen_runtime_tests PRIVATE tfgen_runtime tfgen_report tfgen_building_cli Catch2::Catch2)
+target_link_libraries(tfgen_runtime_tests PRIVATE tfgen_runtime tfgen_report tfgen_building_cli rt_jac Catch2::Catch2)
 target_compile_definitions(tfgen_runtime_tests PRIVATE
+  TFGEN_JACOBIAN_HEADER="$<TARGET_PROPERTY:rt_jac,INTERFACE_TFGEN_HEADER>"
   TFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TFGEN_GROUND_MOTIONS="${TFGEN_GROUND_MOTIONS}"
   TFGEN_TEST_CXX_WRAPPER="${CMAKE_CURRENT_SOURCE_DIR}/fake_cxx.sh"

@@ -58,6 +58,8 @@ expect_error "--name has no effect with --degrees-only" --n 3 --rho 3 --sensitiv
 expect_error "--sensitivity analyses the ideal design only, not --design robust" --n 3 --rho 3 --sensitivity eta1 --design robust
 expect_error "--scalar applies to the controller, not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --scalar float
 expect_error "--step applies to the controller, not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --step rk4
+expect_error "--jacobian applies to the controller, not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --jacobian
+expect_error "not available for --design robust" --n 4 --rho 2 --design robust --jacobian --lang c
 expect_error "--version takes no other option \(got --n\)" --version --n 3
 # K(s) = s^n + k1 s^(n-1) + ... + kn must be Hurwitz: zero gains (the case
 # that printed "not derived (--no-leading)"), a negative gain, k1 k2 = k3

@@ -79,5 +79,6 @@ refuse "--lang 'fortran' is not 'cpp' or 'c'" lmi "$ex/pendulum.json" --lang for
 refuse "--scalar 'half' is not 'double' or 'float'" sos "$ex/ex6_4.json" --scalar half
 refuse "--lang shapes an emitted controller and --check writes none" sos "$ex/ex6_4.json" --lang c --check "u=-x1"
 refuse "--scalar shapes an emitted controller and --certificate writes none" sos --certificate "$tmp/x.json" --scalar float
+refuse "--jacobian shapes an emitted controller and --check writes none" sos "$ex/ex6_4.json" --jacobian --check "u=-x1"
 echo "$fails failure(s)"
 [ $fails -eq 0 ]

@@ -2,7 +2,9 @@
 // controller, u = −k_1 x_1 − k_2 x_2³ (and w = ½ x_1 x_2³, which shares x_2³),
 // with inputs x[1], x[2] and parameters k[1], k[2], emitted through emit/
 // only: no Spec, no Layout, no design. cubic_controller is the whole of
-// what a new front end writes to emit a controller header.
+// what a new front end writes to emit a controller header; its Jacobian
+// comes the same way (emit_jacobian, values_jacobian, jacobian_json).
+#include "emit/manifest.hpp"
 #include "emit/render.hpp"
 #include "emit/unit.hpp"
 
@@ -71,4 +73,56 @@ TEST_CASE("the emission core prints the float variant with float literals", "[em
         "  out[0] = -x_1*k_1 - k_2*t0;  // u\n"
         "  out[1] = 0.5f*x_1*t0;  // w\n"
         "}\n");
+}
+
+namespace {
+
+// u = −k_1 x_1 − k_2 x_2³ and v = k_1 sin x_1: ∂v/∂x_2 = 0.
+Unit cubic_and_sine() {
+  Unit unit;
+  const Ex x1 = unit.input("x[1]"), x2 = unit.input("x[2]");
+  const Ex k1 = unit.parameter("k[1]"), k2 = unit.parameter("k[2]");
+  const Ex x2_cubed = x2.pow(3);
+  unit.output("u", -(k1 * x1) - k2 * x2_cubed);
+  unit.output("v", k1 * sin(x1));
+  return unit;
+}
+
+constexpr const char* kJacobianTemplate =
+    R"(// {{jac_nonzeros}} of {{n_jac}} entries, {{jac_ops}} operations, {{jac_temps}} temporaries.
+inline void jacobian(const {{scalar}}* in, const {{scalar}}* par, {{scalar}}* jac) noexcept {
+{{jac_reads}}{{jac_body}}{{jac_outs}}}
+)";
+
+}  // namespace
+
+TEST_CASE("the emission core emits the Jacobian d out[k] / d in[i], nonzero entries only", "[emit]") {
+  Unit unit = cubic_and_sine();
+  const Emitted eval = emit(unit, {});
+  const Emitted jac = emit_jacobian(unit, {});
+  CHECK(jac.nonzeros == std::vector<std::pair<std::size_t, std::size_t>>{{0, 0}, {0, 1}, {1, 0}});
+  std::map<std::string, std::string> v = values_jacobian(unit.slots(), jac);
+  v["scalar"] = jac.scalar;
+  CHECK(render(kJacobianTemplate, v) ==
+        "// 3 of 4 entries, 5 operations, 1 temporaries.\n"
+        "inline void jacobian(const double* in, const double* par, double* jac) noexcept {\n"
+        "  const double x_1 = in[0];  // x[1]\n"
+        "  const double x_2 = in[1];  // x[2]\n"
+        "  const double k_1 = par[0];  // k[1]\n"
+        "  const double k_2 = par[1];  // k[2]\n"
+        "  const double t0 = std::cos(x_1);\n"
+        "  jac[0] = -k_1;  // d u / d x[1]\n"
+        "  jac[1] = -3.0*k_2*(x_2*x_2);  // d u / d x[2]\n"
+        "  jac[2] = k_1*t0;  // d v / d x[1]\n"
+        "}\n");
+  CHECK(jacobian_json(unit.slots(), jac).dump() ==
+        R"({"rows":["u","v"],"cols":["x[1]","x[2]"],"nonzeros":[[0,0],[0,1],[1,0]],"ops":5})");
+  // eval is printed as without the Jacobian, which only adds nodes after it.
+  Unit again = cubic_and_sine();
+  const Emitted alone = emit(again, {});
+  CHECK(eval.body.reads + eval.body.temps + eval.body.outs == alone.body.reads + alone.body.temps + alone.body.outs);
+  CHECK(emit_jacobian(again, {Lang::C, Scalar::Float}).body.outs ==
+        "  jac[0] = -k_1;  // d u / d x[1]\n"
+        "  jac[1] = -3.0f*k_2*(x_2*x_2);  // d u / d x[2]\n"
+        "  jac[2] = k_1*t0;  // d v / d x[1]\n");
 }

@@ -1,6 +1,8 @@
 // Run-time compilation of generated headers (runtime/sim/compile.hpp): the
-// content-hash cache, equality with the statically linked controller, and
-// the error messages.
+// content-hash cache, equality with the statically linked controller (eval,
+// and jacobian for a header generated with --jacobian), and the error
+// messages.
+#include "rt_jac.hpp"  // tfgen_add_controller(rt_jac N 3 RHO 3 KNOWN a0=0 JACOBIAN)
 #include "sim/compile.hpp"
 #include "tf_n3_m0_a0.hpp"
 
@@ -168,6 +170,38 @@ TEST_CASE("a loaded controller equals the linked one bitwise", "[runtime][compil
     for (std::size_t k = 0; k < a.size(); ++k) {
       INFO("point " << point << ", " << got.out[k] << ": " << a[k] << " vs " << b[k]);
       CHECK(bits(a[k]) == bits(b[k]));
+    }
+  }
+}
+
+TEST_CASE("a header with jacobian(): the loaded one equals the linked one bitwise; without, null", "[runtime][compile]") {
+  TempDir cache, work;
+  ::setenv("FAKE_CXX_LOG", (work.path / "cxx.log").c_str(), 1);
+  const auto with = load_controller(TFGEN_JACOBIAN_HEADER, wrapped(cache));
+  const auto without = load_controller(kHeader, wrapped(cache));
+  const auto shim = [&](const tfgen::rt::LoadResult& r) { return read_text(cache.path / r.key / "shim.cpp"); };
+  CHECK(shim(with).find("tfgen_rt_jacobian") != std::string::npos);
+  CHECK(shim(without).find("tfgen_rt_jacobian") == std::string::npos);
+  CHECK(without.controller.jacobian == nullptr);
+  CHECK(TFGEN_LINKED_CONTROLLER(rt_jac).jacobian == nullptr);  // the macro leaves it null
+  const Controller& got = with.controller;
+  REQUIRE(got.jacobian != nullptr);
+  REQUIRE(got.in.size() == static_cast<std::size_t>(rt_jac::N_IN));
+  REQUIRE(got.out.size() == static_cast<std::size_t>(rt_jac::N_OUT));
+
+  const std::vector<double> par = params(got);
+  std::mt19937_64 rng(20260614);
+  std::uniform_real_distribution<double> x(-2, 2), r(0.5, 2);
+  for (int point = 0; point < 50; ++point) {
+    std::vector<double> in(got.in.size());
+    for (double& v : in) v = x(rng);
+    in[got.in_slot("rho_hat")] = r(rng);
+    std::vector<double> a(rt_jac::N_JAC), b(rt_jac::N_JAC);
+    got.jacobian(in.data(), par.data(), a.data());
+    rt_jac::jacobian(in.data(), par.data(), b.data());
+    for (int e = 0; e < rt_jac::N_JAC; ++e) {
+      INFO("point " << point << ", d " << got.out[e / rt_jac::N_IN] << " / d " << got.in[e % rt_jac::N_IN]);
+      CHECK(bits(a[e]) == bits(b[e]));
     }
   }
 }
