@@ -75,6 +75,11 @@ cp "$out/thesis_unstable/kappa_2/sensitivity.png" "$fig/sensitivity_unstable_kap
 cp "$out/thesis_stable/kappa_2/fp_error.png" "$fig/sensitivity_stable_kappa_2_fp_error.png"
 cp "$out/sweep/max_D_kappa.png" "$fig/sensitivity_sweep_max_D.png"
 cp "$out/sweep/fp_error_kappa.png" "$fig/sensitivity_sweep_fp_error.png"
+cp "$out/sweep/poles_kappa.png" "$fig/sensitivity_sweep_poles.png"
+# The log-log slope of a run quantity (jq path on a run) from the first to the last κ of the sweep.
+slope() {
+  q sweep "(.runs[0] | $1) as \$a | (.runs[-1] | $1) as \$b | ((\$b / \$a | log) / ((.runs[-1].kappa / .runs[0].kappa) | log) * 10 | round / 10)"
+}
 
 t05=$(q thesis_stable '.runs[0].max_D["eta[1]"]')
 t2=$(q thesis_stable '.runs[1].max_D["eta[1]"]')
@@ -267,6 +272,23 @@ can only be trusted with a margin (the threshold 1e-6 is $(printf '%.0f' "$margi
 measured error of the sweep). The ε-model was
 set up for errors the size of ε = 1e-7 (the K-filter and update-law
 integration, Section 5.3), not for rounding.
+
+EOF
+  echo "## Closed-loop poles against κ (the thesis's k)"
+  echo
+  section "$out/sweep/report.md" "Closed-loop poles" | tail -n +2
+  cat <<EOF
+![closed-loop poles against kappa](figures/sensitivity_sweep_poles.png)
+
+With numbers, from κ = $(q sweep '.runs[0].kappa') to κ = $(q sweep '.runs[-1].kappa') (log-log slopes over the sweep):
+the fastest pole grows like κ^$(slope '.poles.fastest.abs'), max_t Dη₁ like
+κ^$(slope '.max_D["eta[1]"]') and the measured rounding error like κ^$(slope '.fp_error.measured'):
+the inputs and the rounding are amplified where the loop is fast. The filter
+gains matter as much as κ: with k = (3, 3, 1) (K(s) = (s + 1)³) the fastest
+pole at κ = 0.5 is $(printf '%.3g' "$(q k331 '.runs[0].poles.fastest.abs')") 1/s and at κ = 2
+$(printf '%.3g' "$(q k331 '.runs[1].poles.fastest.abs')") 1/s, against $(printf '%.3g' "$(q thesis_stable '.runs[0].poles.fastest.abs')") and
+$(printf '%.3g' "$(q thesis_stable '.runs[1].poles.fastest.abs')") with the thesis's k; the verdict of k = (3, 3, 1) at κ = 0.5 is
+"$(q k331 '.runs[0].verdict')", of the thesis's k at κ = 0.5 "$(q thesis_stable '.runs[0].verdict')".
 
 ## Summary
 

@@ -665,3 +665,41 @@ TEST_CASE("sensitivity report: nu_1_J(t) equals the closed form of tfgen --forma
     CHECK(worst <= 1e-13 * peak);  // measured: 3.9e-15 (κ = 0.5), 3.3e-15 (κ = 2)
   }
 }
+
+// Issue 14: the closed-loop poles against κ. Each run's fastest pole is the
+// one of its summary.json; the fast pole grows with κ, and the sampling
+// limit (from the one-period maps of the firmware steps, a computation of
+// its own) sits where forward Euler's stability limit on that pole is,
+// |λ|max T ≈ 2, for both steps: they hold u over the period.
+TEST_CASE("sensitivity report: the closed-loop poles against kappa", "[runtime][sensitivity][poles]") {
+  const fs::path out = run_report();  // --gains kappa=0.5,2
+  const json r = read_json(out / "report.json");
+  REQUIRE(r["runs"].size() == 2);
+  double last = 0;
+  for (const auto& run : r["runs"]) {
+    INFO(run["kappa"]);
+    const json sum = read_json(out / run["dir"].get<std::string>() / "summary.json");
+    const json& p = run["poles"];
+    CHECK(p["fastest"] == sum["poles"]["fastest"]);
+    CHECK(p["sampling_limits"] == sum["sampling_limits"]);
+    const double fastest = p["fastest"]["abs"];
+    CHECK(fastest > 4 * last);  // 1.4e3 at κ = 0.5, 1.1e5 at κ = 2
+    last = fastest;
+    for (const char* step : {"step_euler", "step_rk4"}) {
+      INFO(step);
+      const double T = p["sampling_limits"][step];
+      CHECK(fastest * T > 1.8);
+      CHECK(fastest * T < 2.2);
+    }
+    // The slowest pole at the end belongs to the update laws: |Re| tiny.
+    CHECK(std::abs(p["final_slowest"][0].get<double>()) < 1e-2);
+  }
+  const Csv sweep = read_csv(out / "kappa_sweep.csv");
+  REQUIRE(sweep.rows.size() == 2);
+  CHECK(sweep.rows[1][sweep.col("fastest_pole")] == r["runs"][1]["poles"]["fastest"]["abs"].get<double>());
+  CHECK(sweep.rows[0][sweep.col("T_rk4")] == r["runs"][0]["poles"]["sampling_limits"]["step_rk4"].get<double>());
+  const std::string md = read_text(out / "report.md");
+  CHECK(md.find("## Closed-loop poles") != std::string::npos);
+  CHECK(md.find("| κ = 2 | -1.1") != std::string::npos);
+  CHECK(md.find("From κ = 0.5 to κ = 2 the fastest pole grows from 1.4e+03 to 1.13e+05 1/s") != std::string::npos);
+}

@@ -353,7 +353,7 @@ done
 check "sensitivity.csv header starts with t,u,D[y],D[eta[1]]" \
   header_starts_with "$rep/kappa_0.5/sensitivity.csv" "t,u,D[y],D[eta[1]]"
 check "every sensitivity.csv row has as many fields as the header" csv_rectangular "$rep/kappa_1/sensitivity.csv"
-for png in kappa_0.5/sensitivity.png kappa_1/fp_error.png max_D_kappa.png fp_error_kappa.png; do
+for png in kappa_0.5/sensitivity.png kappa_1/fp_error.png max_D_kappa.png fp_error_kappa.png poles_kappa.png; do
   check "$png is a non-empty PNG file" is_png "$rep/$png"
 done
 check "kappa_1/nu.png is a non-empty PNG file" is_png "$rep/kappa_1/nu.png"

@@ -2,6 +2,7 @@
 #include "report/report.hpp"
 
 #include "sim/plots.hpp"
+#include "report/poles.hpp"
 #include "report/thesis_ch5.hpp"
 
 #include <fmt/format.h>
@@ -420,19 +421,31 @@ void summary_section(std::string& md, const json& r) {
   md += growth_line(r, done) + rounding_lines(c, done) + "\n" + plain_words(r);
 }
 
-// DIR/kappa_sweep.csv: max Dx and the rounding error against κ, one row
-// per finished run.
+// ",|λ|max along the run,Re of the slowest pole at the end,T_euler,T_rk4"
+// of a run (NaN where not known).
+std::string pole_columns(const json& run) {
+  const json p = run.value("poles", json(nullptr));
+  const auto num = [](const json& v) { return v.is_number() ? v.get<double>() : NAN; };
+  if (p.is_null()) return ",nan,nan,nan,nan";
+  const json& lim = p["sampling_limits"];
+  return fmt::format(",{},{},{},{}", num(p["fastest"]["abs"]), p["final_slowest"].is_null() ? NAN : num(p["final_slowest"][0]),
+                     lim.is_object() ? num(lim["step_euler"]) : NAN, lim.is_object() ? num(lim["step_rk4"]) : NAN);
+}
+
+// DIR/kappa_sweep.csv: max Dx, the rounding error and the poles against κ,
+// one row per finished run.
 void write_sweep_csv(const fs::path& dir, const json& runs, const std::vector<std::string>& xs) {
   std::ofstream f(dir / "kappa_sweep.csv");
   f << "kappa";
   for (const auto& x : xs) f << ",D[" << x << "]";
-  f << ",err,pred,criterion\n";
+  f << ",err,pred,criterion,fastest_pole,slowest_pole_re,T_euler,T_rk4\n";
   for (const auto& run : runs) {
     f << fmt::format("{}", run["kappa"].get<double>());
     for (const auto& x : xs) f << fmt::format(",{}", run["max_D"][x].get<double>());
     const json& e = run["fp_error"];
-    f << fmt::format(",{},{},{}\n", e.is_null() ? NAN : e["measured"].get<double>(),
+    f << fmt::format(",{},{},{}", e.is_null() ? NAN : e["measured"].get<double>(),
                      e.is_null() ? NAN : e["predicted"].get<double>(), run["rounding_criterion"].get<double>());
+    f << pole_columns(run) << "\n";
   }
   if (!f) throw std::runtime_error("cannot write " + (dir / "kappa_sweep.csv").string());
 }
@@ -466,6 +479,12 @@ plot 'kappa_sweep.csv' using 1:(column('err')) with linespoints lt 1 lw 2 title 
      '' using 1:(column('pred')) with linespoints lt 2 lw 2 title 'eps-model, max_t sum_x Dx |x| 2^-53 / eps', \
      '' using 1:(column('criterion')) with linespoints lt 3 dt 2 title 'criterion, max_x Dx |x|max 2^-53 / eps', \
      {2} with lines lt 7 dt 3 title 'threshold {2}'
+set output 'poles_kappa.png'
+set title 'Closed-loop poles against kappa (1/s)'
+set ylabel '1/s'
+plot 'kappa_sweep.csv' using 1:(column('fastest_pole')) with linespoints lt 1 lw 2 title 'fastest pole along the run, |lambda|max', \
+     '' using 1:(2/column('T_euler')) with linespoints lt 2 dt 2 title '2 / T, T the sampling limit of step_euler', \
+     '' using 1:(2/column('T_rk4')) with linespoints lt 3 dt 3 title '2 / T, T the sampling limit of step_rk4'
 )",
       g(r["eps"]), n_inputs + 1, g(r["criteria"]["safe_error"]), 0.8 * lo, 1.25 * hi, gnuplot_linetypes(), join(kappas));
   std::ofstream f(dir / "report.gp");
@@ -485,7 +504,7 @@ std::vector<std::string> sweep_against_kappa(const fs::path& dir, const json& r,
     std::fprintf(stderr, "tfsim: warning: %s\n", err.c_str());
     return {};
   }
-  return {"max_D_kappa.png", "fp_error_kappa.png"};
+  return {"max_D_kappa.png", "fp_error_kappa.png", "poles_kappa.png"};
 }
 
 // Title, provenance and the setting table.
@@ -546,6 +565,7 @@ std::string render_markdown(const json& r) {
       maxima_section(md, s, table, which);
       fp_section(md, s);
       summary_section(md, s);
+      md += poles_section(s);
       figures_section(md, s);
     }
     return md;
@@ -558,6 +578,7 @@ std::string render_markdown(const json& r) {
   maxima_section(md, r, table, which);
   fp_section(md, r);
   summary_section(md, r);
+  md += poles_section(r);
   figures_section(md, r);
   return md;
 }

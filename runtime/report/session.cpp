@@ -1,5 +1,6 @@
 #include "report/session.hpp"
 
+#include "report/poles.hpp"
 #include "report/report.hpp"
 #include "report/sensitivity.hpp"
 #include "sim/parse.hpp"
@@ -57,6 +58,7 @@ class SensitivityHook : public RunHook {
     r["status"] = summary["status"];
     r["t_stop"] = summary["run"]["t_stop"];
     if (summary.contains("divergence")) r["divergence"] = summary["divergence"];
+    r["poles"] = report_poles(summary);
     return r;
   }
 
