@@ -41,6 +41,19 @@ expect_error "not 'text' or 'json'" --n 3 --rho 3 --sensitivity eta1 --format xm
 expect_error "not 'cpp' or 'c'" --n 3 --rho 3 --lang fortran
 expect_error "not 'double' or 'float'" --n 3 --rho 3 --scalar half
 expect_error "not 'euler' or 'rk4'" --n 3 --rho 3 --step midpoint
+# --sampling-from (issue 14): the summary.json of a tfsim run of this controller.
+printf '{"controller": {"n": 3, "rho": 3}, "plant": {"known": {"a0": 0}, "theta": {"b0": 1}}, "status": "stopped", "sampling_limits": null}\n' >"$tmp/stopped.json"
+printf '{"controller": {"n": 2, "rho": 1}, "plant": {"known": {}}, "sampling_limits": {"step_euler": 1e-3, "step_rk4": 1e-3}}\n' >"$tmp/n2.json"
+printf '{"controller": {"n": 3, "rho": 3}, "plant": {"known": {"a0": 0}}, "sampling_limits": {"step_euler": "x"}}\n' >"$tmp/wrong_type.json"
+printf '{"n": 3' >"$tmp/broken.json"
+expect_error "--sampling-from needs --step" --n 3 --rho 3 --known a0=0 --sampling-from "$tmp/stopped.json"
+expect_error "--sampling-from .*stopped.json: the run has no sampling limits \(status 'stopped'" --n 3 --rho 3 --known a0=0 --step rk4 --sampling-from "$tmp/stopped.json"
+expect_error "--sampling-from .*stopped.json: the run's controller has other known coefficients" --n 3 --rho 3 --step rk4 --sampling-from "$tmp/stopped.json"
+expect_error "--sampling-from .*n2.json: the run's controller has n = 2, rho = 1, not n = 3, rho = 3" --n 3 --rho 3 --step rk4 --sampling-from "$tmp/n2.json"
+expect_error "--sampling-from .*wrong_type.json: not a tfsim summary.json \(a field" --n 3 --rho 3 --known a0=0 --step rk4 --sampling-from "$tmp/wrong_type.json"
+expect_error "--sampling-from .*broken.json: not a JSON file" --n 3 --rho 3 --step rk4 --sampling-from "$tmp/broken.json"
+expect_error "--sampling-from .*missing.json: cannot read the file" --n 3 --rho 3 --step rk4 --sampling-from "$tmp/missing.json"
+expect_error "--sampling-from applies to the controller, not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --sampling-from "$tmp/stopped.json"
 expect_error "not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --lang c
 expect_error "not available for --design robust" --n 4 --rho 2 --design robust --lang c
 expect_error "not available for --design robust" --n 4 --rho 2 --design robust --scalar float

@@ -248,6 +248,17 @@ for key in bounds metrics lyapunov integrator gains plant; do
   check "summary.json has key \"$key\"" summary_has_key "$norm/summary.json" "$key"
 done
 check "summary.json has key \"V_increased\" (in \"lyapunov\")" summary_has_key "$norm/summary.json" V_increased lyapunov
+# tfgen --step --sampling-from: the step file quotes this run's sampling limits (issue 14).
+sampling_banner() {
+  local rk4 euler
+  rk4=$(jq -r '.sampling_limits.step_rk4' "$norm/summary.json")
+  euler=$(jq -r '.sampling_limits.step_euler' "$norm/summary.json")
+  "$tfgen" --n 3 --rho 3 --known a0=0 --step rk4 --sampling-from "$norm/summary.json" --out "$OUT/step_banner" >/dev/null &&
+    grep -qF "step_euler for dt <= $(printf '%.4g' "$euler") s and" "$OUT/step_banner/tf_n3_m0_step.hpp" &&
+    grep -qF "with step_rk4 for dt <= $(printf '%.4g' "$rk4") s" "$OUT/step_banner/tf_n3_m0_step.hpp" &&
+    grep -qF "plant a0=0,a1=5,a2=1,b0=1; gains c = 0.5,0.5,0.5, d = 0.5,0.5,0.5, gamma = 0.5, k = 12,48,64; t in [0, 1] s." "$OUT/step_banner/tf_n3_m0_step.hpp"
+}
+check "tfgen --step rk4 --sampling-from the run's summary.json quotes its limits in the banner" sampling_banner
 plots=$OUT/plots
 run_tfsim '!--no-plots' --out "$plots"
 check "run with plots exits 0 (got $RC)" [ "$RC" -eq 0 ]

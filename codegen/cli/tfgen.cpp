@@ -49,6 +49,7 @@ struct Args {
   bool degrees_only = false, no_leading = false;
   std::string lang = "cpp", scalar = "double", step;
   bool jacobian = false;
+  std::string sampling_from;
 };
 
 void add_options(CLI::App& app, Args& a) {
@@ -70,6 +71,11 @@ void add_options(CLI::App& app, Args& a) {
                  "step(state, y, yr, par, dt), one control period by forward Euler or RK4\n"
                  "with y, yr and u held; euler or rk4 is what step() uses, both are\n"
                  "always there as step_euler and step_rk4 (e.g. --step rk4)");
+  app.add_option("--sampling-from", a.sampling_from,
+                 "with --step: quote the sampling limits of a tfsim run of this controller\n"
+                 "(its summary.json: the largest stable dt of step_euler and step_rk4 for\n"
+                 "that plant and those gains) in the step file's banner (e.g. --sampling-from\n"
+                 "runs/main/a1_5/summary.json)");
   app.add_flag("--jacobian", a.jacobian,
                "also write jacobian(in, par, jac) into the header (C: NAME_jacobian): d out[k] / d in[i]\n"
                "at jac[k * N_IN + i], and its sparsity pattern into the manifest (e.g. --jacobian)");
@@ -145,7 +151,7 @@ void check_needs_sensitivity(const CLI::App& app) {
 // have no effect, and the analysis is of the ideal design only.
 void check_sensitivity_combination(const CLI::App& app, const Args& a, tfgen::DesignKind kind) {
   if (!given(app, "--sensitivity")) return;
-  for (const char* o : {"--lang", "--scalar", "--step", "--jacobian"})
+  for (const char* o : {"--lang", "--scalar", "--step", "--jacobian", "--sampling-from"})
     if (given(app, o)) throw SpecError(std::string(o) + " applies to the controller, not to --sensitivity");
   if (given(app, "--stats"))
     throw SpecError("--stats and --sensitivity: --stats reports a controller's generation, which --sensitivity does not run");
@@ -327,13 +333,16 @@ int run_generate(const tfgen::Spec& spec, const tfgen::OutputOptions& output, co
 int run(const CLI::App& app, const Args& a) {
   const int rho = relative_degree(app, a);
   const tfgen::DesignKind kind = design_kind(a.design);
-  const tfgen::OutputOptions output = output_options(app, a);
+  tfgen::OutputOptions output = output_options(app, a);
   check_needs_sensitivity(app);
   check_sensitivity_combination(app, a, kind);
+  if (given(app, "--sampling-from") && output.step == tfgen::StepMethod::None)
+    throw SpecError("--sampling-from needs --step (it quotes the run's limits in the step file)");
   check_robust_variant(kind, a);
   check_not_empty(app, a);
   const tfgen::Spec spec = tfgen::make_spec(a.n, rho, a.known, kind, a.name);
   check_known_in_float(spec, output);
+  if (given(app, "--sampling-from")) output.sampling = tfgen::read_sampling_limits(a.sampling_from, spec);
   if (given(app, "--sensitivity")) {
     const std::vector<cln::cl_RA> k = filter_gains(a.k_text, spec.n);
     sensitivity_inputs(spec, a.sensitivity);  // a bad input name, before any derivation

@@ -15,7 +15,7 @@ set(TFGEN_TEMPLATES
 # (cmake/install.cmake) read the list from here.
 set_property(GLOBAL PROPERTY TFGEN_TEMPLATE_FILES ${TFGEN_TEMPLATES})
 
-add_library(tfgen_tf STATIC spec.cpp layout.cpp design.cpp generate.cpp step.cpp sensitivity.cpp)
+add_library(tfgen_tf STATIC spec.cpp layout.cpp design.cpp generate.cpp step.cpp sampling_from.cpp sensitivity.cpp)
 tfgen_embed_templates(tfgen_tf "tf/templates.hpp" template_text ${TFGEN_TEMPLATES})
 # version.hpp, configured in the build directory of codegen/.
 target_include_directories(tfgen_tf PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/codegen>)

@@ -112,6 +112,7 @@ std::string canonical_command(const Spec& spec, const OutputOptions& opt, bool w
   if (opt.lang == Lang::C) cmd += " --lang c";
   if (opt.scalar == Scalar::Float) cmd += " --scalar float";
   if (with_step && opt.step != StepMethod::None) cmd += opt.step == StepMethod::Euler ? " --step euler" : " --step rk4";
+  if (with_step && opt.sampling) cmd += " --sampling-from " + opt.sampling->source;
   if (!with_step && opt.jacobian) cmd += " --jacobian";
   return cmd;
 }

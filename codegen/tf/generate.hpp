@@ -5,7 +5,10 @@
 
 #include "emit/unit.hpp"
 #include "tf/design.hpp"
+#include "tf/sampling_from.hpp"
 #include "tf/spec.hpp"
+
+#include <optional>
 
 #include <string>
 
@@ -22,6 +25,9 @@ struct OutputOptions : Variant {
   StepMethod step = StepMethod::None;
   // Also jacobian(in, par, jac) in the header and "jacobian" in the manifest.
   bool jacobian = false;
+  // The sampling limits of a tfsim run for the step file's banner
+  // (--sampling-from; tf/sampling_from.hpp), or none.
+  std::optional<SamplingLimits> sampling;
 };
 
 struct Generated {

@@ -109,6 +109,7 @@ std::string render_step(const Design& d, const OutputOptions& opt) {
       {"stage_copy", stage_copy},
       {"commit", commit},
       {"rates_copy", rates_copy},
+      {"sampling", sampling_banner(opt.sampling ? &*opt.sampling : nullptr, c)},
   };
   return render(template_text(c ? "step.h.in" : "step.hpp.in"), v);
 }
