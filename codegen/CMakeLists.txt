@@ -1,12 +1,13 @@
 # The generator in layers, dependencies one way (docs/architecture.md):
-#   cli/tfgen.cpp (tfgen)  →  tf/ (tfgen_tf), convex/ (tfgen_convex)  →  emit/ (tfgen_emit)
+#   cli/tfgen.cpp (tfgen)  →  tf/ (tfgen_tf), convex/ (tfgen_convex), strict/ (tfgen_strict)  →  emit/ (tfgen_emit)
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 
 add_subdirectory(emit)
 add_subdirectory(tf)
 add_subdirectory(convex)
+add_subdirectory(strict)
 
 # The command line, built here so that it stays build/codegen/tfgen.
 add_executable(tfgen cli/tfgen.cpp)
-target_link_libraries(tfgen PRIVATE tfgen_tf tfgen_convex CLI11::CLI11)
+target_link_libraries(tfgen PRIVATE tfgen_tf tfgen_convex tfgen_strict CLI11::CLI11)
 target_compile_options(tfgen PRIVATE -Wall -Wextra)

@@ -5,6 +5,7 @@
 // contradict each other are an error naming both; every check runs before
 // anything is generated or written.
 #include "convex/convex.hpp"  // tfgen lmi | sos | analyze (codegen/convex)
+#include "strict/cli.hpp"     // tfgen strict (codegen/strict)
 #include "tf/generate.hpp"
 #include "tf/layout.hpp"
 #include "tf/sensitivity.hpp"
@@ -347,6 +348,7 @@ int run(const CLI::App& app, const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "strict") return tfgen::strict::main(argc, argv);
   if (argc > 1 && (std::string(argv[1]) == "lmi" || std::string(argv[1]) == "sos" || std::string(argv[1]) == "analyze"))
     return tfgen::convex::main(argc, argv);
   CLI::App app{kDescription, "tfgen"};

@@ -1,0 +1,244 @@
+// Problem files (spec sections 1 and 4).
+#include "strict/problem.hpp"
+
+#include "emit/numbers.hpp"
+
+#include <cln/rational_io.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace tfgen::strict {
+namespace {
+
+using nlohmann::ordered_json;
+
+std::string text(const GiNaC::ex& e) {
+  std::ostringstream s;
+  s << e;
+  return s.str();
+}
+
+bool is_identifier(const std::string& s) {
+  static const std::set<std::string> taken = {"sin", "cos", "tan", "exp", "log", "sqrt", "pow", "abs", "tanh",
+                                              "sinh", "cosh", "asin", "acos", "atan", "Pi", "Euler", "Catalan",
+                                              "I", "in", "par", "out", "eval"};
+  if (s.empty() || taken.count(s) || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
+std::vector<std::string> names(const ordered_json& j, const std::string& key) {
+  if (!j.contains(key)) throw InputError(key + ": missing");
+  const auto& a = j.at(key);
+  if (!a.is_array() || a.empty()) throw InputError(key + ": must be a non-empty list of names");
+  std::vector<std::string> out;
+  for (const auto& v : a) {
+    if (!v.is_string() || !is_identifier(v.get<std::string>()))
+      throw InputError(key + ": " + v.dump() + " is not a C identifier (or is reserved)");
+    out.push_back(v.get<std::string>());
+  }
+  return out;
+}
+
+// Decimal literals ("9.81", "1e-3") as exact rationals "(981/100)": GiNaC
+// would read them as floating-point numbers. Identifiers are left alone.
+std::string exact_decimals(const std::string& s, const std::string& key) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (std::isalpha(c) || c == '_') {
+      const std::size_t b = i;
+      while (i < s.size() && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '_')) ++i;
+      out += s.substr(b, i - b);
+    } else if (std::isdigit(c) || (c == '.' && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])))) {
+      const std::size_t b = i;
+      while (i < s.size() && (std::isdigit(static_cast<unsigned char>(s[i])) || s[i] == '.')) ++i;
+      if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+        std::size_t k = i + 1;
+        if (k < s.size() && (s[k] == '+' || s[k] == '-')) ++k;
+        if (k < s.size() && std::isdigit(static_cast<unsigned char>(s[k]))) {
+          i = k;
+          while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+        }
+      }
+      const std::string lit = s.substr(b, i - b);
+      if (lit.find_first_of(".eE") == std::string::npos) {
+        out += lit;
+        continue;
+      }
+      try {
+        std::ostringstream r;
+        r << parse_rational(lit);
+        out += "(" + r.str() + ")";
+      } catch (const std::exception&) {
+        throw InputError(key + ": '" + lit + "' is not a number");
+      }
+    } else {
+      out += s[i++];
+    }
+  }
+  return out;
+}
+
+struct Reader {
+  const Problem& pr;
+  GiNaC::symtab table;  // states and theta
+
+  GiNaC::ex parse(const ordered_json& v, const std::string& key) const {
+    std::string t;
+    if (v.is_string()) t = v.get<std::string>();
+    else if (v.is_number()) t = v.dump();
+    else throw InputError(key + ": must be an expression (a string) or a number");
+    GiNaC::parser reader(table, true);
+    GiNaC::ex e;
+    try {
+      e = reader(exact_decimals(t, key));
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& ex) {
+      std::string why = ex.what();
+      if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
+      throw InputError(key + ": cannot parse '" + t + "' (" + why + "; the symbols are the states and theta)");
+    }
+    for (const auto& s : pr.th)
+      if (e.has(s))
+        throw InputError(key + ": uses " + s.get_name() + ": theta enters the plant only through phi' theta");
+    return e;
+  }
+
+  // e may use x_1..x_allowed only (strict-feedback form, spec section 1).
+  void check_strict(const GiNaC::ex& e, std::size_t allowed, std::size_t i, const std::string& key) const {
+    for (std::size_t k = allowed; k < pr.n(); ++k)
+      if (e.has(pr.x[k]))
+        throw InputError(fmt::format("{}: uses {}, but the equation of {} (i = {}) may use {} only "
+                                     "(strict-feedback form)",
+                                     key, pr.states[k], pr.states[i], i + 1,
+                                     allowed == 1 ? pr.states[0] : pr.states[0] + " .. " + pr.states[allowed - 1]));
+  }
+};
+
+void check_clashes(const Problem& pr) {
+  std::set<std::string> seen;
+  for (const auto* list : {&pr.states, &pr.theta})
+    for (const auto& s : *list)
+      if (!seen.insert(s).second) throw InputError("'" + s + "' is declared twice (states and theta are one namespace)");
+}
+
+void check_sizes(const Problem& pr) {
+  const std::size_t inputs = 2 * pr.n() + 1 + pr.p();
+  if (inputs > kMaxInputs)
+    throw InputError(fmt::format("states, theta: n = {}, p = {} give {} inputs (x, yr, theta_hat); at most {}",
+                                 pr.n(), pr.p(), inputs, kMaxInputs));
+}
+
+// f (default zeros) and phi: n entries each, phi n rows of p.
+void read_f_phi(const ordered_json& j, Problem& pr, const Reader& rd) {
+  const std::size_t n = pr.n(), p = pr.p();
+  ordered_json f = j.contains("f") ? j.at("f") : ordered_json::array();
+  if (!j.contains("f"))
+    for (std::size_t i = 0; i < n; ++i) f.push_back("0");
+  if (!f.is_array() || f.size() != n) throw InputError(fmt::format("f: must be a list of {} expressions (one per state)", n));
+  if (!j.contains("phi")) throw InputError("phi: missing");
+  const auto& phi = j.at("phi");
+  if (!phi.is_array() || phi.size() != n) throw InputError(fmt::format("phi: must be {} rows of {} expressions", n, p));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string fk = fmt::format("f[{}]", i + 1);
+    pr.f.push_back(rd.parse(f[i], fk));
+    rd.check_strict(pr.f[i], i + 1, i, fk);
+    if (!phi[i].is_array() || phi[i].size() != p)
+      throw InputError(fmt::format("phi[{}]: must be a row of {} expressions (one per theta)", i + 1, p));
+    pr.phi.emplace_back();
+    for (std::size_t a = 0; a < p; ++a) {
+      const std::string key = fmt::format("phi[{}][{}]", i + 1, a + 1);
+      pr.phi[i].push_back(rd.parse(phi[i][a], key));
+      rd.check_strict(pr.phi[i][a], i + 1, i, key);
+    }
+  }
+  pr.raw["f"] = f;
+}
+
+// beta: not identically zero, and nonzero at x = 0 (spec section 1: beta != 0 everywhere).
+void read_beta(const ordered_json& j, Problem& pr, const Reader& rd) {
+  const ordered_json b = j.contains("beta") ? j.at("beta") : ordered_json("1");
+  pr.beta = rd.parse(b, "beta");
+  pr.raw["beta"] = b;
+  if (GiNaC::normal(pr.beta).is_zero()) throw InputError("beta: is identically zero (u would not enter the plant)");
+  GiNaC::exmap zero;
+  for (const auto& s : pr.x) zero[s] = 0;
+  GiNaC::ex at0;
+  try {
+    at0 = GiNaC::normal(pr.beta.subs(zero));
+  } catch (const std::exception& e) {
+    throw InputError(std::string("beta: cannot be evaluated at x = 0 (") + e.what() + ")");
+  }
+  if (at0.is_zero()) throw InputError("beta: vanishes at x = 0 (beta(x) must be nonzero everywhere)");
+  if (!GiNaC::is_a<GiNaC::numeric>(at0.evalf()))
+    throw InputError("beta: cannot be evaluated at x = 0 (" + text(at0) + ")");
+}
+
+}  // namespace
+
+Problem parse_problem(const ordered_json& j) {
+  if (!j.is_object()) throw InputError("the problem must be a JSON object");
+  static const std::set<std::string> allowed = {"name", "design", "description", "states", "theta", "f", "phi",
+                                                "beta", "damping", "simulate"};
+  for (const auto& [k, v] : j.items())
+    if (!allowed.count(k)) throw InputError(k + ": unknown key");
+  if (j.contains("design") && j.at("design") != "strict-feedback")
+    throw InputError("design: must be \"strict-feedback\" (tfgen strict), got " + j.at("design").dump());
+  Problem pr;
+  if (!j.contains("name") || !j.at("name").is_string() || !is_identifier(j.at("name").get<std::string>()))
+    throw InputError("name: missing or not a C identifier");
+  pr.name = j.at("name").get<std::string>();
+  pr.states = names(j, "states");
+  pr.theta = names(j, "theta");
+  check_clashes(pr);
+  check_sizes(pr);
+  if (j.contains("damping") && !j.at("damping").is_boolean()) throw InputError("damping: must be true or false");
+  pr.damping = j.value("damping", false);
+  pr.raw = j;
+  pr.raw["design"] = "strict-feedback";
+  pr.raw["damping"] = pr.damping;
+  Reader rd{pr, {}};
+  for (const auto& s : pr.states) pr.x.emplace_back(s), rd.table[s] = pr.x.back();
+  for (const auto& s : pr.theta) pr.th.emplace_back(s), rd.table[s] = pr.th.back();
+  read_f_phi(j, pr, rd);
+  read_beta(j, pr, rd);
+  return pr;
+}
+
+Problem read_problem(const std::string& path) {
+  std::ifstream is(path);
+  if (!is) throw InputError("cannot read problem file '" + path + "'");
+  ordered_json j;
+  try {
+    j = ordered_json::parse(is);
+  } catch (const std::exception& e) {
+    std::string why = e.what();
+    if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
+    throw InputError("'" + path + "' is not valid JSON: " + why);
+  }
+  return parse_problem(j);
+}
+
+bool is_rational(const Problem& pr) {
+  GiNaC::lst xs;
+  for (const auto& s : pr.x) xs.append(s);
+  const auto ok = [&](const GiNaC::ex& e) {
+    const GiNaC::ex nd = GiNaC::numer_denom(GiNaC::normal(e));
+    return nd.op(0).is_polynomial(xs) && nd.op(1).is_polynomial(xs);
+  };
+  if (!ok(pr.beta)) return false;
+  for (std::size_t i = 0; i < pr.n(); ++i) {
+    if (!ok(pr.f[i])) return false;
+    for (const auto& e : pr.phi[i])
+      if (!ok(e)) return false;
+  }
+  return true;
+}
+
+}  // namespace tfgen::strict
