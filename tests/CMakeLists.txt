@@ -255,3 +255,18 @@ add_test(NAME docs_state_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/state_report.sh
           ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/docs/convex-loops.md)
 set_tests_properties(docs_state_stale PROPERTIES LABELS "docs;slow" TIMEOUT 900)
+
+# --- tfgen strict (issue 15, spec strict-feedback.md) ------------------------
+# strict_test compiles every problem in every variant with the project's
+# compilers and dlopens them (it runs the tfgen binary); strict_identity_test
+# checks the Lyapunov identity of spec section 3 in rationals and CLN.
+add_executable(tfgen_strict_tests main_test.cpp strict_test.cpp strict_identity_test.cpp)
+add_dependencies(tfgen_strict_tests tfgen)
+target_include_directories(tfgen_strict_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tfgen_strict_tests PRIVATE tfgen_strict tfgen_emit Catch2::Catch2 ${CMAKE_DL_LIBS})
+target_compile_definitions(tfgen_strict_tests PRIVATE TFGEN_TFGEN="$<TARGET_FILE:tfgen>"
+  TFGEN_TEST_CXX="${CMAKE_CXX_COMPILER}" TFGEN_TEST_CC="${CMAKE_C_COMPILER}"
+  TFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME strict COMMAND tfgen_strict_tests)
+add_test(NAME strict_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/strict_errors.sh $<TARGET_FILE:tfgen>
+  ${PROJECT_SOURCE_DIR})

@@ -3,6 +3,7 @@
 # of the generator must agree byte for byte.
 set -u
 tfgen=$1; golden=$2
+cd "$golden/.."  # CASES names problem files from the project root (tfgen strict examples/strict/...)
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fails=0
 while read -r args; do

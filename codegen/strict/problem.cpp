@@ -1,6 +1,7 @@
 // Problem files (spec sections 1 and 4).
 #include "strict/problem.hpp"
 
+#include "emit/from_ginac.hpp"
 #include "emit/numbers.hpp"
 
 #include <cln/rational_io.h>
@@ -102,12 +103,32 @@ struct Reader {
     } catch (const std::exception& ex) {
       std::string why = ex.what();
       if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
-      throw InputError(key + ": cannot parse '" + t + "' (" + why + "; the symbols are the states and theta)");
+      const std::string declared = "the symbols are the states and theta";
+      if (const auto q = why.find("symbol \""); q != std::string::npos && why.find("not found") != std::string::npos) {
+        const std::string sym = why.substr(q + 8, why.find('"', q + 8) - q - 8);
+        throw InputError(key + ": undeclared symbol '" + sym + "' in '" + t + "' (" + declared + ")");
+      }
+      throw InputError(key + ": cannot parse '" + t + "' (" + why + "; " + declared + ")");
     }
     for (const auto& s : pr.th)
       if (e.has(s))
         throw InputError(key + ": uses " + s.get_name() + ": theta enters the plant only through phi' theta");
+    convertible(e, key);
     return e;
+  }
+
+  // The DAG takes e (sin, cos, exp, log, tanh, sqrt, rational powers, exact numbers).
+  void convertible(const GiNaC::ex& e, const std::string& key) const {
+    std::vector<std::pair<GiNaC::symbol, std::uint32_t>> vars;
+    for (std::size_t i = 0; i < pr.n(); ++i) vars.emplace_back(pr.x[i], static_cast<std::uint32_t>(i));
+    Dag scratch;
+    try {
+      from_ginac(scratch, e, vars);
+    } catch (const InputError& err) {
+      std::string why = err.what();
+      if (why.rfind("from_ginac: ", 0) == 0) why = why.substr(12);
+      throw InputError(key + ": " + why);
+    }
   }
 
   // e may use x_1..x_allowed only (strict-feedback form, spec section 1).

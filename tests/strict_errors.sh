@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# tfgen strict on bad input: one line on stderr that starts "tfgen: error:"
+# and names the problem, exit status 2, nothing on stdout, nothing written.
+set -u
+tfgen=$1; root=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fails=0
+good='"name": "bad", "states": ["x1", "x2"], "theta": ["t"]'
+
+# expect NAME PATTERN FILE-TEXT [OPTIONS...]: the error line must match PATTERN.
+expect() {
+  local name=$1 pattern=$2 text=$3; shift 3
+  printf '%s' "$text" > "$tmp/$name.json"
+  "$tfgen" strict "$tmp/$name.json" --out "$tmp/out_$name" "$@" > "$tmp/stdout" 2> "$tmp/stderr"
+  local rc=$? lines; lines=$(wc -l < "$tmp/stderr")
+  if [ $rc -ne 2 ] || [ "$lines" -ne 1 ] || [ -s "$tmp/stdout" ] || [ -e "$tmp/out_$name" ] ||
+     ! grep -q '^tfgen: error: ' "$tmp/stderr" || ! grep -q -- "$pattern" "$tmp/stderr"; then
+    echo "FAIL $name: exit $rc, $lines line(s): $(cat "$tmp/stderr")"; fails=$((fails+1))
+  else
+    echo "ok   $name: $(cat "$tmp/stderr")"
+  fi
+}
+
+expect not_strict_phi 'phi\[1\]\[1\]: uses x2.*strict-feedback' "{$good, \"phi\": [[\"x2\"], [\"0\"]]}"
+expect not_strict_f 'f\[1\]: uses x2, but the equation of x1' "{$good, \"f\": [\"x1*x2\", \"0\"], \"phi\": [[\"x1\"], [\"0\"]]}"
+expect beta_zero 'beta: is identically zero' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"0\"}"
+expect beta_zero_normal 'beta: is identically zero' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"x1*(x2 + 1) - x1*x2 - x1\"}"
+expect beta_at_origin 'beta: vanishes at x = 0' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"x1^2 + sin(x2)\"}"
+expect beta_log_origin 'beta: cannot be evaluated at x = 0' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"log(x1)\"}"
+expect undeclared "phi\\[1\\]\\[1\\]: undeclared symbol 'q' in 'q\\*x1'" "{$good, \"phi\": [[\"q*x1\"], [\"0\"]]}"
+expect theta_in_f "f\[2\]: uses t: theta enters the plant only through phi' theta" "{$good, \"f\": [\"0\", \"t*x2\"], \"phi\": [[\"x1\"], [\"0\"]]}"
+expect unsupported 'phi\[2\]\[1\]: abs(x1).*unsupported function' "{$good, \"phi\": [[\"x1\"], [\"abs(x1)\"]]}"
+expect parse_error "phi\\[1\\]\\[1\\]: cannot parse 'x1 +'" "{$good, \"phi\": [[\"x1 +\"], [\"0\"]]}"
+expect malformed 'is not valid JSON' "{$good, \"phi\": [[\"x1\"], [\"0\"]"
+expect missing_phi 'phi: missing' "{$good}"
+expect phi_shape 'phi\[2\]: must be a row of 1 expressions' "{$good, \"phi\": [[\"x1\"], [\"0\", \"1\"]]}"
+expect phi_rows 'phi: must be 2 rows of 1 expressions' "{$good, \"phi\": [[\"x1\"]]}"
+expect f_length 'f: must be a list of 2 expressions' "{$good, \"f\": [\"0\"], \"phi\": [[\"x1\"], [\"0\"]]}"
+expect unknown_key 'gamma: unknown key' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"gamma\": 1}"
+expect wrong_design 'design: must be "strict-feedback"' "{$good, \"design\": \"lmi\", \"phi\": [[\"x1\"], [\"0\"]]}"
+expect twice "'x1' is declared twice" '{"name": "bad", "states": ["x1", "x2"], "theta": ["x1"], "phi": [["x1"], ["0"]]}'
+expect no_theta 'theta: must be a non-empty list' '{"name": "bad", "states": ["x1"], "theta": [], "phi": [[]]}'
+expect bad_state_name 'states: "sin" is not a C identifier' '{"name": "bad", "states": ["sin"], "theta": ["t"], "phi": [["1"]]}'
+expect damping_type 'damping: must be true or false' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"damping\": 1}"
+expect not_object 'must be a JSON object' '[1, 2]'
+ok="{$good, \"phi\": [[\"x1\"], [\"0\"]]}"
+expect bad_step "--step 'midpoint' is not 'euler' or 'rk4'" "$ok" --step midpoint
+expect bad_lang "--lang 'fortran' is not 'cpp' or 'c'" "$ok" --lang fortran
+expect bad_scalar "--scalar 'half' is not 'double' or 'float'" "$ok" --scalar half
+expect bad_name "--name 'int' is not a C identifier" "$ok" --name int
+expect unknown_option 'unrecognised\|extras\|--frobnicate' "$ok" --frobnicate
+
+# A file that does not exist.
+"$tfgen" strict "$tmp/none.json" --out "$tmp/out_none" > /dev/null 2> "$tmp/stderr"
+rc=$?
+if [ $rc -ne 2 ] || ! grep -q "^tfgen: error: cannot read problem file" "$tmp/stderr" || [ -e "$tmp/out_none" ]; then
+  echo "FAIL missing file: exit $rc: $(cat "$tmp/stderr")"; fails=$((fails+1))
+else echo "ok   missing file: $(cat "$tmp/stderr")"; fi
+
+# And the examples are accepted (the checks above are not simply refusing everything).
+for f in "$root"/examples/strict/*.json; do
+  "$tfgen" strict "$f" --plant --out "$tmp/good" > /dev/null 2>&1 || { echo "FAIL: $f refused"; fails=$((fails+1)); }
+done
+[ $fails -eq 0 ] && echo "ok: every bad input refused with one line and exit 2, nothing written"
+exit $((fails > 0))
