@@ -26,6 +26,17 @@
 # controller. N, RHO, M, KNOWN and STEP do not apply (a static u(x) has no
 # step()); INTERFACE_TFGEN_STEP_HEADER is not set.
 #
+# tfgen_add_controller(NAME PROBLEM <file.json> KIND strict
+#                      [LANG cpp|c] [SCALAR double|float] [STEP rk4|euler]
+#                      [JACOBIAN] [PLANT] [OUTPUT_DIR <dir>])
+#
+# A strict-feedback problem file (docs/strict-feedback.md): runs
+# `tfgen strict FILE --name NAME` at build time (NAME need not be the file's
+# "name"). Files: NAME.hpp (C: NAME.h) and NAME.json; with STEP also
+# NAME_step.hpp (C: NAME_step.h, INTERFACE_TFGEN_STEP_HEADER); with PLANT also
+# NAME_plant.hpp, the true plant in C++ double (INTERFACE_TFGEN_PLANT_HEADER).
+# N, RHO, M and KNOWN do not apply.
+#
 # Where tfgen comes from is set by whoever includes this file, as global
 # properties: TFGEN_COMMAND (what COMMAND runs: an executable target) and
 # TFGEN_DEPENDS (the files and targets the generation depends on):
@@ -69,10 +80,74 @@ function(_tfgen_controller_target name dir ext lang)
     INTERFACE_TFGEN_MANIFEST ${dir}/${name}.json)
 endfunction()
 
+# tfgen_add_controller(NAME PROBLEM ... KIND strict ...): the strict-feedback
+# form; called from _tfgen_add_convex_controller with its parsed arg_ values.
+macro(_tfgen_add_strict_controller name)
+  foreach(opt N RHO M KNOWN)
+    if(opt IN_LIST arg_UNPARSED_ARGUMENTS)
+      message(FATAL_ERROR "tfgen_add_controller(${name}): ${opt} does not apply to a strict-feedback PROBLEM file "
+                          "(its plant is in the file)")
+    endif()
+  endforeach()
+  if(arg_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "tfgen_add_controller(${name}): unknown arguments: ${arg_UNPARSED_ARGUMENTS}")
+  endif()
+  get_filename_component(problem "${arg_PROBLEM}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+  if(NOT arg_LANG)
+    set(arg_LANG cpp)
+  endif()
+  if(NOT arg_SCALAR)
+    set(arg_SCALAR double)
+  endif()
+  _tfgen_output_and_command(${name} "${arg_OUTPUT_DIR}")
+  set(ext hpp)
+  if(arg_LANG STREQUAL "c")
+    set(ext h)
+  endif()
+  set(outputs ${dir}/${name}.${ext} ${dir}/${name}.json)
+  set(extra "")
+  if(arg_STEP)
+    list(APPEND extra --step ${arg_STEP})
+    list(APPEND outputs ${dir}/${name}_step.${ext})
+  endif()
+  if(arg_JACOBIAN)
+    list(APPEND extra --jacobian)
+  endif()
+  if(arg_PLANT)
+    list(APPEND extra --plant)
+    list(APPEND outputs ${dir}/${name}_plant.hpp)
+  endif()
+  # tfgen checks the file, LANG, SCALAR and STEP itself (one line naming the key or option).
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND ${command} strict ${problem} --name ${name} --lang ${arg_LANG} --scalar ${arg_SCALAR} ${extra} --out ${dir}
+    DEPENDS ${depends} ${problem}
+    COMMENT "tfgen strict: generating ${name} (${arg_LANG}, ${arg_SCALAR})"
+    VERBATIM)
+  add_custom_target(${name}_tfgen DEPENDS ${outputs})
+  _tfgen_controller_target(${name} ${dir} ${ext} ${arg_LANG})
+  if(arg_STEP)
+    set_target_properties(${name} PROPERTIES INTERFACE_TFGEN_STEP_HEADER ${dir}/${name}_step.${ext})
+  endif()
+  if(arg_PLANT)
+    set_target_properties(${name} PROPERTIES INTERFACE_TFGEN_PLANT_HEADER ${dir}/${name}_plant.hpp)
+  endif()
+endmacro()
+
 # tfgen_add_controller(NAME PROBLEM ... KIND ...): the convex form.
 function(_tfgen_add_convex_controller name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "JACOBIAN" "PROBLEM;KIND;LANG;SCALAR;OUTPUT_DIR" "")
-  foreach(opt N RHO M KNOWN STEP)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "JACOBIAN;PLANT" "PROBLEM;KIND;LANG;SCALAR;STEP;OUTPUT_DIR" "")
+  if(arg_KIND STREQUAL "strict")
+    _tfgen_add_strict_controller(${name})
+    return()
+  endif()
+  foreach(opt STEP PLANT)
+    if(DEFINED arg_${opt} AND NOT arg_${opt} STREQUAL "" AND NOT arg_${opt} STREQUAL "FALSE")
+      message(FATAL_ERROR "tfgen_add_controller(${name}): ${opt} does not apply to a PROBLEM file of KIND lmi or sos "
+                          "(a static u(x) has no step(); PLANT is for KIND strict)")
+    endif()
+  endforeach()
+  foreach(opt N RHO M KNOWN)
     if(opt IN_LIST arg_UNPARSED_ARGUMENTS)
       message(FATAL_ERROR "tfgen_add_controller(${name}): ${opt} does not apply to a PROBLEM file "
                           "(its plant is in the file; a static u(x) has no step())")
@@ -82,7 +157,7 @@ function(_tfgen_add_convex_controller name)
     message(FATAL_ERROR "tfgen_add_controller(${name}): unknown arguments: ${arg_UNPARSED_ARGUMENTS}")
   endif()
   if(NOT arg_KIND MATCHES "^(lmi|sos)$")
-    message(FATAL_ERROR "tfgen_add_controller(${name}): PROBLEM needs KIND lmi or KIND sos")
+    message(FATAL_ERROR "tfgen_add_controller(${name}): PROBLEM needs KIND lmi, KIND sos or KIND strict")
   endif()
   get_filename_component(problem "${arg_PROBLEM}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
   file(READ "${problem}" text)

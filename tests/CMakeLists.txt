@@ -260,11 +260,16 @@ set_tests_properties(docs_state_stale PROPERTIES LABELS "docs;slow" TIMEOUT 900)
 # strict_test compiles every problem in every variant with the project's
 # compilers and dlopens them (it runs the tfgen binary); strict_identity_test
 # checks the Lyapunov identity of spec section 3 in rationals and CLN.
+# strict_cmake: tfgen_add_controller(... PROBLEM FILE KIND strict STEP PLANT), the
+# header strict_test compares with the one tfgen writes.
+tfgen_add_controller(strict_cmake PROBLEM ${PROJECT_SOURCE_DIR}/examples/strict/kkk_x1sq.json KIND strict
+  STEP rk4 PLANT)
 add_executable(tfgen_strict_tests main_test.cpp strict_test.cpp strict_identity_test.cpp)
 add_dependencies(tfgen_strict_tests tfgen)
 target_include_directories(tfgen_strict_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tfgen_strict_tests PRIVATE tfgen_strict tfgen_emit Catch2::Catch2 ${CMAKE_DL_LIBS})
+target_link_libraries(tfgen_strict_tests PRIVATE tfgen_strict tfgen_emit strict_cmake Catch2::Catch2 ${CMAKE_DL_LIBS})
 target_compile_definitions(tfgen_strict_tests PRIVATE TFGEN_TFGEN="$<TARGET_FILE:tfgen>"
+  TFGEN_STRICT_CMAKE_PLANT="$<TARGET_PROPERTY:strict_cmake,INTERFACE_TFGEN_PLANT_HEADER>"
   TFGEN_TEST_CXX="${CMAKE_CXX_COMPILER}" TFGEN_TEST_CC="${CMAKE_C_COMPILER}"
   TFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME strict COMMAND tfgen_strict_tests)

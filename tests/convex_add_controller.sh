@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tfgen_add_controller(NAME PROBLEM FILE KIND lmi|sos ...): the controllers
+# tfgen_add_controller(NAME PROBLEM FILE KIND lmi|sos|strict ...): the controllers
 # built by CMake (tests/convex_add_controller.c) against the exact
 # coefficients of their manifests; and its argument rules, at configure time
 # of a scratch project. Args: the test program, ex6_4.json, pendulum.json,
@@ -44,6 +44,9 @@ refuse() {
 src=$4; ex=$src/examples/convex
 refuse "STEP does not apply to a PROBLEM file" "ex6_4 PROBLEM $ex/ex6_4.json KIND sos STEP rk4"
 refuse "N does not apply to a PROBLEM file" "ex6_4 PROBLEM $ex/ex6_4.json KIND sos N 2"
-refuse "PROBLEM needs KIND lmi or KIND sos" "ex6_4 PROBLEM $ex/ex6_4.json"
+refuse "PROBLEM needs KIND lmi, KIND sos or KIND strict" "ex6_4 PROBLEM $ex/ex6_4.json"
+refuse "PLANT does not apply to a PROBLEM file of KIND lmi or sos" "ex6_4 PROBLEM $ex/ex6_4.json KIND sos PLANT"
+refuse "N does not apply to a strict-feedback PROBLEM file" "kkk PROBLEM $src/examples/strict/kkk_x1sq.json KIND strict N 3"
+refuse "unknown arguments: FOO" "kkk PROBLEM $src/examples/strict/kkk_x1sq.json KIND strict FOO"
 refuse "the problem file's \"name\" is 'ex6_4', not 'other'" "other PROBLEM $ex/ex6_4.json KIND sos"
 exit $rc

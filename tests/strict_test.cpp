@@ -10,6 +10,9 @@
 #include "strict/plant.hpp"
 #include "strict_support.hpp"
 
+#include "strict_cmake_step.hpp"  // tfgen_add_controller(strict_cmake PROBLEM kkk_x1sq.json KIND strict STEP rk4 PLANT)
+#include "strict_cmake_plant.hpp"
+
 #include <catch2/catch.hpp>
 #include <cln/dfloat.h>
 #include <cln/float.h>
@@ -398,4 +401,28 @@ TEST_CASE("strict: the manifest follows the contract; two runs give the same byt
   const PlantCode pc = plant_code(named);
   CHECK(pc.name == "n2_poly_damped_plant");
   CHECK(pc.header == read_text(dir.path / "a" / "n2_poly_damped_plant.hpp"));
+}
+
+// tfgen_add_controller(strict_cmake PROBLEM examples/strict/kkk_x1sq.json KIND strict STEP rk4 PLANT):
+// the same code as tfgen strict writes for the file (problem 0, C++ double), its step and plant linked in.
+TEST_CASE("strict: tfgen_add_controller with a strict PROBLEM file", "[strict][cmake]") {
+  const Library& lib = library();
+  static_assert(strict_cmake::N == 3 && strict_cmake::P == 1 && strict_cmake::N_IN == 8, "kkk_x1sq's slots");
+  CHECK(std::string(TFGEN_STRICT_CMAKE_PLANT).find("strict_cmake_plant.hpp") != std::string::npos);
+  Design d = design(load(kProblems[0]));
+  std::mt19937_64 rng(3);
+  for (int t = 0; t < 10; ++t) {
+    const Point pt = point(rng, d);
+    std::vector<double> out(strict_cmake::N_OUT);
+    strict_cmake::eval(pt.in.data(), pt.par.data(), out.data());
+    CHECK(out == call<double>(lib.fn<EvalFn<double>>(0, "cpp_d", "w_eval"), pt.in, pt.par, out.size()));
+    std::vector<double> xdot(3), plant_in(pt.in.begin(), pt.in.begin() + 3);
+    plant_in.push_back(out[0]);
+    strict_cmake_plant::eval(plant_in.data(), pt.in.data() + 7, xdot.data());  // theta = theta_hat here
+    CHECK(xdot == call<double>(lib.fn<EvalFn<double>>(0, "cpp_d", "w_plant"), plant_in, {pt.in[7]}, 3));
+    strict_cmake::State s;
+    strict_cmake::init(s, pt.in.data() + 7);
+    CHECK(strict_cmake::step(s, pt.in.data(), pt.in.data() + 3, pt.par.data(), 1e-3) == out[0]);
+    CHECK(s.status == strict_cmake::STATUS_OK);
+  }
 }
