@@ -32,7 +32,10 @@ constexpr const char* kDescription =
     "  tfgen --n 3 --rho 3 --known a0=0 --out build/ctl\n"
     "  # writes build/ctl/tf_n3_m0.hpp and build/ctl/tf_n3_m0.json\n"
     "  tfgen --n 3 --rho 3 --known a0=0 --name plant_ctl --lang c --scalar float --step rk4\n"
-    "  # writes plant_ctl.h, plant_ctl_step.h (one call per control period) and plant_ctl.json\n";
+    "  # writes plant_ctl.h, plant_ctl_step.h (one call per control period) and plant_ctl.json\n\n"
+    "Subcommands: tfgen lmi|sos|analyze FILE (convex synthesis, docs/convex.md),\n"
+    "tfgen strict FILE (nonlinear plants in strict-feedback form, docs/strict-feedback.md);\n"
+    "each has --help.\n";
 
 using tfgen::SpecError;  // every bad input is a SpecError with a one-line message
 
