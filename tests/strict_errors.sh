@@ -42,6 +42,7 @@ expect twice "'x1' is declared twice" '{"name": "bad", "states": ["x1", "x2"], "
 expect no_theta 'theta: must be a non-empty list' '{"name": "bad", "states": ["x1"], "theta": [], "phi": [[]]}'
 expect bad_state_name 'states: "sin" is not a C identifier' '{"name": "bad", "states": ["sin"], "theta": ["t"], "phi": [["1"]]}'
 expect damping_type 'damping: must be true or false' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"damping\": 1}"
+expect keyword_name 'name: missing, or not a C identifier' '{"name": "int", "states": ["x1"], "theta": ["t"], "phi": [["x1"]]}'
 expect not_object 'must be a JSON object' '[1, 2]'
 ok="{$good, \"phi\": [[\"x1\"], [\"0\"]]}"
 expect bad_step "--step 'midpoint' is not 'euler' or 'rk4'" "$ok" --step midpoint

@@ -333,6 +333,18 @@ TEST_CASE("strict: the firmware step integrates theta_hat by Euler and RK4 of ev
       bad[0] = NAN;
       CHECK(step(0, te.data(), bad.data(), yr.data(), pt.par.data(), dt) == -12345);
     }
+    // float: Euler in float arithmetic through the float eval, C = C++.
+    const auto eval_f = lib.fn<EvalFn<float>>(k, "cpp_f", "w_eval");
+    const auto out_f = call<float>(eval_f, pt.in, pt.par, n_out);
+    const std::vector<float> xf = cast<float>(x), yrf = cast<float>(yr), parf = cast<float>(pt.par);
+    std::vector<float> te_cpp = cast<float>(th), te_c = te_cpp;
+    const float dtf = static_cast<float>(dt);
+    CHECK(lib.fn<StepFn<float>>(k, "cpp_f", "w_step")(0, te_cpp.data(), xf.data(), yrf.data(), parf.data(), dtf) ==
+          static_cast<float>(out_f[0]));
+    lib.fn<StepFn<float>>(k, "c_f", "w_step")(0, te_c.data(), xf.data(), yrf.data(), parf.data(), dtf);
+    CHECK(te_c == te_cpp);
+    for (std::size_t a = 0; a < p; ++a)
+      CHECK(te_cpp[a] == static_cast<float>(th[a]) + dtf * static_cast<float>(out_f[1 + a]));
   }
 }
 

@@ -15,7 +15,6 @@
 #include <cctype>
 #include <chrono>
 #include <cstdio>
-#include <set>
 
 namespace tfgen::strict {
 namespace {
@@ -38,18 +37,6 @@ void add_options(CLI::App& app, Args& a) {
   app.add_flag("--stats", a.stats, "print generation statistics as one JSON line on stdout");
 }
 
-bool is_c_identifier(const std::string& s) {
-  static const std::set<std::string> keywords = {
-      "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum", "extern",
-      "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return", "short", "signed",
-      "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "bool",
-      "class", "namespace", "new", "delete", "template", "this", "true", "false", "std", "operator", "private",
-      "public", "protected", "virtual", "using", "try", "catch", "throw", "friend", "typename", "explicit"};
-  if (s.empty() || keywords.count(s) || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
-  if (s.size() > 1 && s[0] == '_' && (s[1] == '_' || std::isupper(static_cast<unsigned char>(s[1])))) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
-}
-
 Options options_of(const CLI::App& app, const Args& a) {
   Options o;
   if (a.lang == "c") o.variant.lang = Lang::C;
@@ -60,7 +47,7 @@ Options options_of(const CLI::App& app, const Args& a) {
   else if (a.step == "rk4") o.step = StepMethod::RK4;
   else if (app.count("--step")) throw InputError("--step '" + a.step + "' is not 'euler' or 'rk4'");
   o.jacobian = a.jacobian;
-  if (app.count("--name") && !is_c_identifier(a.name))
+  if (app.count("--name") && !is_c_name(a.name))
     throw InputError("--name '" + a.name + "' is not a C identifier (or is a keyword or reserved)");
   if (a.out.empty()) throw InputError("--out is empty (give a directory, e.g. --out .)");
   // The canonical command for the header: what shapes the files, not where they go.

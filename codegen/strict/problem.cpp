@@ -203,6 +203,19 @@ void read_beta(const ordered_json& j, Problem& pr, const Reader& rd) {
 
 }  // namespace
 
+bool is_c_name(const std::string& s) {
+  static const std::set<std::string> keywords = {
+      "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum", "extern",
+      "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return", "short", "signed",
+      "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "bool",
+      "class", "namespace", "new", "delete", "template", "this", "true", "false", "std", "operator", "private",
+      "public", "protected", "virtual", "using", "try", "catch", "throw", "friend", "typename", "explicit",
+      "constexpr", "noexcept", "nullptr", "decltype", "static_assert", "mutable", "export", "concept", "requires"};
+  if (s.empty() || keywords.count(s) || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  if (s.size() > 1 && s[0] == '_' && (s[1] == '_' || std::isupper(static_cast<unsigned char>(s[1])))) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
 Problem parse_problem(const ordered_json& j) {
   if (!j.is_object()) throw InputError("the problem must be a JSON object");
   static const std::set<std::string> allowed = {"name", "design", "description", "states", "theta", "f", "phi",
@@ -212,8 +225,8 @@ Problem parse_problem(const ordered_json& j) {
   if (j.contains("design") && j.at("design") != "strict-feedback")
     throw InputError("design: must be \"strict-feedback\" (tfgen strict), got " + j.at("design").dump());
   Problem pr;
-  if (!j.contains("name") || !j.at("name").is_string() || !is_identifier(j.at("name").get<std::string>()))
-    throw InputError("name: missing or not a C identifier");
+  if (!j.contains("name") || !j.at("name").is_string() || !is_c_name(j.at("name").get<std::string>()))
+    throw InputError("name: missing, or not a C identifier (or a keyword or reserved)");
   pr.name = j.at("name").get<std::string>();
   pr.states = names(j, "states");
   pr.theta = names(j, "theta");
