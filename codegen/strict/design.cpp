@@ -36,7 +36,7 @@ void add_plant(Design& d, const Problem& pr) {
     d.phi.emplace_back();
     for (const auto& e : pr.phi[i]) d.phi[i].push_back(node(e));
   }
-  d.beta_of.push_back(node(pr.beta));
+  d.beta = node(pr.beta);
 }
 
 Ex dot(const Vec& a, const Vec& b) {
@@ -74,7 +74,7 @@ Design design(const Problem& pr, const DesignOptions& options) {
   const std::size_t n = d.n, p = d.p;
   Ex alpha_prev = zero, z_prev = zero;          // alpha_0 = 0, z_0 = 0
   Vec tau(p, zero);                             // tau_0 = 0
-  std::vector<Vec> dalpha_dtheta;               // d alpha_{k-1} / d theta_hat, k = 1 .. i-1
+  std::vector<Vec> dalpha_dtheta;               // entry j: d alpha_j / d theta_hat, j = 0 .. i-1
   for (std::size_t i = 0; i < n; ++i) {         // step i + 1 of the spec
     const Ex z = d.x[i] - d.yr[i] - alpha_prev;  // z_i = x_i - y_r^(i-1) - alpha_{i-1}
     Vec w = d.phi[i];                           // w_i = phi_i - sum_k (d alpha_{i-1}/d x_k) phi_k
@@ -102,7 +102,7 @@ Design design(const Problem& pr, const DesignOptions& options) {
     alpha_prev = alpha;
   }
   // u = [alpha_n + y_r^(n)] / beta(x),  theta_hat' = Gamma tau_n
-  d.u = (alpha_prev + d.yr[n]) * d.beta_of[0].pow(-1);
+  d.u = (alpha_prev + d.yr[n]) * d.beta.pow(-1);
   d.theta_hat_dot = times(d.Gamma, tau);
   d.unit.output("u", d.u);
   for (std::size_t a = 0; a < p; ++a) d.unit.output(fmt::format("theta_hat_dot[{}]", a + 1), d.theta_hat_dot[a]);

@@ -31,8 +31,9 @@ struct Design {
   std::vector<std::vector<Ex>> Gamma; // p x p
   std::vector<Ex> z, alpha;           // z_1..z_n, alpha_1..alpha_n
   std::vector<std::vector<Ex>> w;     // w_1..w_n, p entries each
-  std::vector<Ex> f, beta_of;         // f_i as DAG nodes; beta_of[0] = beta(x)
+  std::vector<Ex> f;                  // the plant's f_i, phi_i and beta(x) as DAG nodes
   std::vector<std::vector<Ex>> phi;
+  Ex beta;
   Ex u;
   std::vector<Ex> theta_hat_dot;      // Gamma tau_n
 };
