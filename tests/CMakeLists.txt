@@ -255,3 +255,13 @@ add_test(NAME docs_state_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/state_report.sh
           ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/docs/convex-loops.md)
 set_tests_properties(docs_state_stale PROPERTIES LABELS "docs;slow" TIMEOUT 900)
+
+# --- Strict feedback (issue 15, spec strict-feedback.md) -------------------------
+# An independent check of `tfgen strict`: every examples/strict and tests/strict
+# problem generated, compiled and evaluated at 200 seeded points against the
+# SymPy peer (bench/strict_peer.py) at 40 digits (relative error <= 1e-12), the
+# plant header against spec section 1, the peer against the identity of section
+# 3, and a peer with a dropped term shown to fail both.
+add_test(NAME strict_peer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/strict_peer.py
+  $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(strict_peer PROPERTIES TIMEOUT 600)
