@@ -9,13 +9,15 @@ sympy.cse + sympy.ccode into a C function with tfgen's slot contract:
   par: c[1..n], kappa[1..n] (damping only), Gamma[1][1..p] .. Gamma[p][p]
   out: u, theta_hat_dot[1..p], z[1..n]
 usage: strict_peer.py PROBLEM.json [--c FILE.h] [--func NAME]
-prints one JSON line {"n", "p", "derive_s", "print_s", "ops"}: derive = parse
-+ recursion, print = cse + ccode; "ops" counts the CSE'd assignments the way
+prints one JSON line {"n", "p", "derive_s", "print_s", "ops", "import_s"}:
+derive = parse + recursion, print = cse + ccode (import of SymPy apart); "ops" counts the CSE'd assignments the way
 tfgen's printer counts its emitted code (codegen/emit/printer.cpp, see
 count_ops below).  Importable: derive(problem) for tests/strict_peer.py."""
 import json, sys, time
+T_IMPORT = time.perf_counter()
 import sympy as sp
 from sympy.parsing.sympy_parser import parse_expr, standard_transformations, rationalize
+T_IMPORT = time.perf_counter() - T_IMPORT
 
 FUNCS = {f.__name__: f for f in (sp.sin, sp.cos, sp.tan, sp.exp, sp.log, sp.tanh, sp.sinh, sp.cosh,
                                  sp.sqrt, sp.atan, sp.asin, sp.acos, sp.Abs)}
@@ -149,7 +151,7 @@ def main(argv):
     t2 = time.perf_counter()
     if out:
         open(out, "w").write(text)
-    print(json.dumps({"n": D.n, "p": D.p, "derive_s": t1 - t0, "print_s": t2 - t1, "ops": ops}))
+    print(json.dumps({"n": D.n, "p": D.p, "derive_s": t1 - t0, "print_s": t2 - t1, "ops": ops, "import_s": T_IMPORT}))
 
 
 if __name__ == "__main__":
