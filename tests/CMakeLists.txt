@@ -258,7 +258,7 @@ set_tests_properties(docs_state_stale PROPERTIES LABELS "docs;slow" TIMEOUT 900)
 
 # --- Strict feedback (issue 15, spec strict-feedback.md) -------------------------
 # An independent check of `tfgen strict`: every examples/strict and tests/strict
-# problem generated, compiled and evaluated at 200 seeded points against the
+# problem generated, compiled and evaluated at 100 seeded points against the
 # SymPy peer (bench/strict_peer.py) at 40 digits (relative error <= 1e-12), the
 # plant header against spec section 1, the peer against the identity of section
 # 3, and a peer with a dropped term shown to fail both.

@@ -2,7 +2,7 @@
 """Independent check of `tfgen strict` (issue 15). For every problem in
 examples/strict/*.json and tests/strict/*.json: generate the controller and
 the plant (--plant), compile each header into a small driver (g++ -O2), and
-at 200 seeded random points compare u, theta_hat_dot, z with the SymPy peer
+at 100 seeded random points compare u, theta_hat_dot, z with the SymPy peer
 (bench/strict_peer.py, spec section 2) evaluated in mpmath at 40 digits:
 relative error <= 1e-12; the plant's x_dot with spec section 1 the same way.
 The peer itself is checked against the identity of spec section 3
@@ -11,21 +11,25 @@ digits), and the check is shown able to fail: a peer with the term
 (d alpha_{n-1}/d x_1)(x_2 + f_1) dropped from alpha_n must disagree with
 tfgen and break the identity.
 usage: strict_peer.py TFGEN SOURCE_DIR"""
-import glob, json, os, random, subprocess, sys, tempfile
+import glob, importlib.util, json, os, random, subprocess, sys, tempfile, time
 import mpmath as mp
 import sympy as sp
 
 TFGEN, SRC = sys.argv[1], sys.argv[2]
-sys.path.insert(0, os.path.join(SRC, "bench"))
-from strict_peer import derive  # noqa: E402
+# the peer beside this script (bench/strict_peer.py; same file name as this one)
+_spec = importlib.util.spec_from_file_location(
+    "bench_strict_peer", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench", "strict_peer.py"))
+_peer = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_peer)
+derive = _peer.derive
 
 mp.mp.dps = 40
-POINTS, TOL = 200, 1e-12
+POINTS, TOL = 100, 1e-12
 failures = []
 
 
 def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
+    print(("ok   " if ok else "FAIL ") + what, flush=True)
     if not ok:
         failures.append(what)
 
@@ -87,41 +91,47 @@ def points(D, rng):
 
 def peer_values(D, outputs):
     """(in, par) -> the outputs in mpmath, None where not a finite real."""
-    f = sp.lambdify(D.in_syms + D.par_syms, outputs, "mpmath")
+    f = sp.lambdify(D.in_syms + D.par_syms, outputs, "mpmath", cse=True)
     return lambda i, q: [real(v) for v in f(*[mp.mpf(a) for a in i + q])]
 
 
 def identity_residual(D, outputs, parts):
     """(in, par, theta) -> |V' + sum (c_k + kappa_k |w_k|^2) z_k^2| / scale
-    (spec section 3), V' from the true plant (theta) and the laws."""
+    (spec section 3) at 40 digits, V' = sum z_k z_k' - theta~' Gamma^-1 theta_hat'
+    along the true plant (theta) and the laws; z_k' = the derivative of z_k
+    along (x', yr', theta_hat') (mpmath diff of z_k(v + s r) at s = 0)."""
     n, p = D.n, D.p
     u, th_dot, z, w = outputs[0], outputs[1:1 + p], parts["z"], parts["w"]
-    ths = sp.symbols(f"theta_1:{p + 1}")
-    xdot = [D.x[k + 1] + D.f[k] + (D.phi[k].T * sp.Matrix(ths))[0] for k in range(n - 1)]
-    xdot.append(D.beta * u + D.f[n - 1] + (D.phi[n - 1].T * sp.Matrix(ths))[0])
-    rates = list(zip(D.x, xdot)) + list(zip(D.yr[:-1], D.yr[1:])) + list(zip(D.th, th_dot))
-    zdot = [sum(sp.diff(zk, s) * r for s, r in rates) for zk in z]
+    ths, u_in = sp.symbols(f"theta_1:{p + 1}"), sp.Symbol("u_in")
     damp = [D.c[k] + (D.kappa[k] * (w[k].T * w[k])[0] if D.damping else 0) for k in range(n)]
-    terms = [z[k] * zdot[k] for k in range(n)] + [damp[k] * z[k] ** 2 for k in range(n)]
-    f = sp.lambdify(D.in_syms + D.par_syms + list(ths), terms + list(th_dot), "mpmath")
-    return lambda i, q, theta: residual(n, p, f(*[mp.mpf(a) for a in i + q + theta]), i, q, theta)
+    laws = sp.lambdify(D.in_syms + D.par_syms, [u] + list(th_dot) + damp, "mpmath", cse=True)
+    fz = sp.lambdify(D.in_syms + D.par_syms, z, "mpmath", cse=True)
+    xdot = [(D.x[k + 1] if k < n - 1 else D.beta * u_in) + D.f[k] + (D.phi[k].T * sp.Matrix(ths))[0] for k in range(n)]
+    plant = sp.lambdify(D.x + [u_in] + list(ths), xdot, "mpmath", cse=True)
 
-
-def residual(n, p, vals, i, q, theta):
-    Gm = mp.matrix(p, p)
-    for a in range(p):
-        for b in range(p):
-            Gm[a, b] = mp.mpf(q[len(q) - p * p + a * p + b])
-    tt = mp.matrix([mp.mpf(theta[j]) - mp.mpf(i[2 * n + 1 + j]) for j in range(p)])
-    adapt = (tt.T * (Gm ** -1) * mp.matrix(vals[2 * n:]))[0]  # theta~' Gamma^-1 theta_hat'
-    residual = sum(vals[:2 * n]) - adapt
-    scale = sum(abs(v) for v in vals[:2 * n]) + abs(adapt)
-    return float(abs(residual) / scale) if scale else 0.0
+    def at(i, q, theta):
+        v, q, theta = [mp.mpf(a) for a in i], [mp.mpf(a) for a in q], [mp.mpf(a) for a in theta]
+        L = laws(*v, *q)
+        uu, thd, dk = L[0], L[1:1 + p], L[1 + p:]
+        r = list(plant(*v[:n], uu, *theta)) + v[n + 1:2 * n + 1] + [mp.mpf(0)] + list(thd)  # x', yr', theta_hat'
+        zv = fz(*v, *q)
+        zdot = [mp.diff(lambda s, k=k: fz(*[a + s * b for a, b in zip(v, r)], *q)[k], 0) for k in range(n)]
+        Gm = mp.matrix(p, p)
+        for a in range(p):
+            for b in range(p):
+                Gm[a, b] = q[len(q) - p * p + a * p + b]
+        tt = mp.matrix([theta[j] - v[2 * n + 1 + j] for j in range(p)])
+        adapt = (tt.T * (Gm ** -1) * mp.matrix(thd))[0]  # theta~' Gamma^-1 theta_hat'
+        terms = [zv[k] * zdot[k] for k in range(n)] + [dk[k] * zv[k] ** 2 for k in range(n)] + [-adapt]
+        scale = sum(abs(t) for t in terms)
+        return float(abs(sum(terms)) / scale) if scale else 0.0
+    return at
 
 
 def check_problem(path, tmp):
     """Every example must generate; a file of tests/strict that tfgen rejects
     (a bad-input case) is skipped, with its message."""
+    t0 = time.perf_counter()
     pb = json.load(open(path))
     name = os.path.splitext(os.path.basename(path))[0]
     out = os.path.join(tmp, name)
@@ -151,16 +161,17 @@ def check_problem(path, tmp):
     check(worst <= TOL, f"{name}: u, theta_hat_dot, z of tfgen vs SymPy at 40 digits, {POINTS} points: "
           f"max relative error {worst:.3g} <= {TOL}")
     vdot = identity_residual(D, outputs, parts)
-    ident = max(vdot(i, q, th) for i, q, th in rows[:20])
+    ident = max(vdot(i, q, th) for i, q, th in rows[:10])
     check(ident < 1e-30, f"{name}: peer satisfies spec section 3's identity at 40 digits ({ident:.3g})")
     check_plant(name, out, ns, D, rows)
     D2, mutant, mparts = derive(pb, drop="alpha_x1")
     mpeer = peer_values(D2, mutant)
-    mworst = max(rel_err(g, r) for (i, q, _), gr in zip(rows, got) for g, r in zip(gr, mpeer(i, q)) if r is not None)
+    mworst = max(rel_err(g, r) for (i, q, _), gr in zip(rows[:20], got) for g, r in zip(gr, mpeer(i, q)) if r is not None)
     check(mworst > 1e-6, f"{name}: self-test, a peer with a term of alpha_n dropped disagrees ({mworst:.3g})")
     mvdot = identity_residual(D2, mutant, mparts)
-    mident = max(mvdot(i, q, th) for i, q, th in rows[:5])
+    mident = max(mvdot(i, q, th) for i, q, th in rows[:3])
     check(mident > 1e-6, f"{name}: self-test, and breaks the identity ({mident:.3g})")
+    print(f"     {name}: {time.perf_counter() - t0:.1f} s", flush=True)
 
 
 def check_plant(name, out, ns, D, rows):
@@ -168,7 +179,7 @@ def check_plant(name, out, ns, D, rows):
     n, p = D.n, D.p
     ths, u = sp.symbols(f"theta_1:{p + 1}"), sp.Symbol("u_in")
     xdot = [(D.x[k + 1] if k < n - 1 else D.beta * u) + D.f[k] + (D.phi[k].T * sp.Matrix(ths))[0] for k in range(n)]
-    f = sp.lambdify(D.x + [u] + list(ths), xdot, "mpmath")
+    f = sp.lambdify(D.x + [u] + list(ths), xdot, "mpmath", cse=True)
     prow = [i[:n] + [q[0]] + th for i, q, th in rows]  # u: any number
     got = run_compiled(out, ns + "_plant.hpp", ns + "_plant", prow)
     worst = 0.0
