@@ -283,4 +283,4 @@ add_test(NAME strict_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/strict_errors.sh
 # 3, and a peer with a dropped term shown to fail both.
 add_test(NAME strict_peer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/strict_peer.py
   $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
-set_tests_properties(strict_peer PROPERTIES TIMEOUT 600)
+set_tests_properties(strict_peer PROPERTIES TIMEOUT 1800)

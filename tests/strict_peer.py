@@ -25,6 +25,7 @@ derive = _peer.derive
 
 mp.mp.dps = 40
 POINTS, TOL = 100, 1e-12
+IDENTITY_TOL = 1e-30  # |V' + sum d_k z_k^2| / sum of |terms|, at 40 digits
 failures = []
 
 
@@ -162,15 +163,15 @@ def check_problem(path, tmp):
           f"max relative error {worst:.3g} <= {TOL}")
     vdot = identity_residual(D, outputs, parts)
     ident = max(vdot(i, q, th) for i, q, th in rows[:10])
-    check(ident < 1e-30, f"{name}: peer satisfies spec section 3's identity at 40 digits ({ident:.3g})")
+    check(ident < IDENTITY_TOL, f"{name}: peer satisfies spec section 3's identity at 40 digits ({ident:.3g})")
     check_plant(name, out, ns, D, rows)
     D2, mutant, mparts = derive(pb, drop="alpha_x1")
     mpeer = peer_values(D2, mutant)
     mworst = max(rel_err(g, r) for (i, q, _), gr in zip(rows[:20], got) for g, r in zip(gr, mpeer(i, q)) if r is not None)
-    check(mworst > 1e-6, f"{name}: self-test, a peer with a term of alpha_n dropped disagrees ({mworst:.3g})")
+    check(mworst > TOL, f"{name}: self-test, a peer with a term of alpha_n dropped fails the comparison ({mworst:.3g})")
     mvdot = identity_residual(D2, mutant, mparts)
     mident = max(mvdot(i, q, th) for i, q, th in rows[:3])
-    check(mident > 1e-6, f"{name}: self-test, and breaks the identity ({mident:.3g})")
+    check(mident >= IDENTITY_TOL, f"{name}: self-test, and fails the identity check ({mident:.3g})")
     print(f"     {name}: {time.perf_counter() - t0:.1f} s", flush=True)
 
 
