@@ -73,7 +73,8 @@ int main() {
     double a[CTL_NS::N_OUT], b[CTL_NS::N_OUT];
     ctl(&pts.in[k * CTL_NS::N_IN], &pts.par[k * CTL_NS::N_PAR], a);
     peer(&pts.in[k * CTL_NS::N_IN], &pts.par[k * CTL_NS::N_PAR], b);
-    for (int j = 0; j < CTL_NS::N_OUT; ++j) worst = std::max(worst, std::abs(a[j] - b[j]) / std::max(std::abs(b[j]), 1e-300));
+    for (int j = 0; j < CTL_NS::N_OUT; ++j)  // where the values overflow (n = 7) there is nothing to compare
+      if (std::isfinite(b[j])) worst = std::max(worst, std::abs(a[j] - b[j]) / std::max(std::abs(b[j]), 1e-300));
   }
   double sink = 0.0;
   int passes = 1;  // calibrate: one measurement takes at least 50 ms

@@ -6,7 +6,7 @@ at 100 seeded random points compare u, theta_hat_dot, z with the SymPy peer
 (bench/strict_peer.py, spec section 2) evaluated in mpmath at 40 digits:
 relative error <= 1e-12; the plant's x_dot with spec section 1 the same way.
 The peer itself is checked against the identity of spec section 3
-(V' = -sum (c_i + kappa_i |w_i|^2) z_i^2 along the true closed loop, at 40
+(V' = -sum (c_i + kappa_i |w_i|^2) z_i^2 along the true closed loop, at 60
 digits), and the check is shown able to fail: a peer with the term
 (d alpha_{n-1}/d x_1)(x_2 + f_1) dropped from alpha_n must disagree with
 tfgen and break the identity.
@@ -25,7 +25,7 @@ derive = _peer.derive
 
 mp.mp.dps = 40
 POINTS, TOL = 100, 1e-12
-IDENTITY_TOL = 1e-30  # |V' + sum d_k z_k^2| / sum of |terms|, at 40 digits
+IDENTITY_TOL = 1e-30  # |V' + sum d_k z_k^2| / sum of |terms|, at 60 digits
 failures = []
 
 
@@ -98,7 +98,7 @@ def peer_values(D, outputs):
 
 def identity_residual(D, outputs, parts):
     """(in, par, theta) -> |V' + sum (c_k + kappa_k |w_k|^2) z_k^2| / scale
-    (spec section 3) at 40 digits, V' = sum z_k z_k' - theta~' Gamma^-1 theta_hat'
+    (spec section 3) at 60 digits, V' = sum z_k z_k' - theta~' Gamma^-1 theta_hat'
     along the true plant (theta) and the laws; z_k' = the derivative of z_k
     along (x', yr', theta_hat') (mpmath diff of z_k(v + s r) at s = 0)."""
     n, p = D.n, D.p
@@ -111,6 +111,10 @@ def identity_residual(D, outputs, parts):
     plant = sp.lambdify(D.x + [u_in] + list(ths), xdot, "mpmath", cse=True)
 
     def at(i, q, theta):
+        with mp.workdps(60):  # at 40 digits the derivative along huge values left 2e-24 (n5_elementary)
+            return at_precision(i, q, theta)
+
+    def at_precision(i, q, theta):
         v, q, theta = [mp.mpf(a) for a in i], [mp.mpf(a) for a in q], [mp.mpf(a) for a in theta]
         L = laws(*v, *q)
         uu, thd, dk = L[0], L[1:1 + p], L[1 + p:]
@@ -163,7 +167,7 @@ def check_problem(path, tmp):
           f"max relative error {worst:.3g} <= {TOL}")
     vdot = identity_residual(D, outputs, parts)
     ident = max(vdot(i, q, th) for i, q, th in rows[:10])
-    check(ident < IDENTITY_TOL, f"{name}: peer satisfies spec section 3's identity at 40 digits ({ident:.3g})")
+    check(ident < IDENTITY_TOL, f"{name}: peer satisfies spec section 3's identity at 60 digits ({ident:.3g})")
     check_plant(name, out, ns, D, rows)
     D2, mutant, mparts = derive(pb, drop="alpha_x1")
     mpeer = peer_values(D2, mutant)
