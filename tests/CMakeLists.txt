@@ -275,3 +275,12 @@ target_compile_definitions(tfgen_strict_tests PRIVATE TFGEN_TFGEN="$<TARGET_FILE
 add_test(NAME strict COMMAND tfgen_strict_tests)
 add_test(NAME strict_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/strict_errors.sh $<TARGET_FILE:tfgen>
   ${PROJECT_SOURCE_DIR})
+
+# An independent check of `tfgen strict`: every examples/strict and tests/strict
+# problem generated, compiled and evaluated at 100 seeded points against the
+# SymPy peer (bench/strict_peer.py) at 40 digits (relative error <= 1e-12), the
+# plant header against spec section 1, the peer against the identity of section
+# 3, and a peer with a dropped term shown to fail both.
+add_test(NAME strict_peer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/strict_peer.py
+  $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(strict_peer PROPERTIES TIMEOUT 1800)
