@@ -98,33 +98,45 @@ void setup_sigma(Design& d, std::uint32_t& top_theta, std::uint32_t& top_rho) {
     for (std::size_t i = c.size() - 1; i-- > 0;) e = "(" + e + ") * t + " + rational_literal(c[i]);
     return e;
   };
-  auto block = [&](const std::string& what, const std::string& s_expr, const std::string& M, const std::string& ss,
-                   const std::function<std::string(int)>& name) {
+  // C++ (`c` false) or C99 (`c` true): C has no [[maybe_unused]], so the
+  // variables a body may not read are marked used by (void) casts instead.
+  auto block = [&](bool c, const std::string& what, const std::string& s_expr, const std::string& M,
+                   const std::string& ss, const std::function<std::string(int)>& name) {
     std::string b = "  // " + what + ": σ = 0 for s <= M, σ_s for s >= 2M, σ_s S(s/M − 1) in between, S = smoothstep of degree " +
                     std::to_string(2 * d.sigma_smoothness + 1) + " (C^" + std::to_string(d.sigma_smoothness) + ").\n";
-    for (int k = 0; k <= rho; ++k) b += "  [[maybe_unused]] double " + name(k) + " = 0.0;\n";
+    if (c) b = "  /* " + b.substr(5, b.size() - 6) + " */\n";
+    for (int k = 0; k <= rho; ++k) b += std::string(c ? "  double " : "  [[maybe_unused]] double ") + name(k) + " = 0.0;\n";
     b += "  {\n    const double s = " + s_expr + ", m_sw = " + M + ", s_max = " + ss + ";\n";
     b += "    if (s >= 2.0 * m_sw) {\n      " + name(0) + " = s_max;\n    } else if (s > m_sw) {\n      const double t = s / m_sw - 1.0;\n";
     for (int k = 0; k <= rho; ++k) {
-      const auto c = derivative_poly(S, k);
+      const auto cs = derivative_poly(S, k);
       std::string scale = "s_max";
       for (int i = 0; i < k; ++i) scale += " / m_sw";
-      b += "      " + name(k) + " = " + scale + " * (" + horner(c) + ");\n";
+      b += "      " + name(k) + " = " + scale + " * (" + horner(cs) + ");\n";
     }
     b += "    }\n  }\n";
+    if (c)
+      for (int k = 0; k <= rho; ++k) b += "  (void)" + name(k) + ";\n";
     return b;
   };
   auto in_ref = [&](std::uint32_t v) { return "in[" + std::to_string(v) + "]"; };
   auto par_ref = [&](std::uint32_t v) { return "par[" + std::to_string(v - Layout::kParamBase) + "]"; };
   std::string norm2;
   for (int j = 1; j <= q; ++j) norm2 += (j > 1 ? " + " : "") + in_ref(L.theta_hat(j)) + " * " + in_ref(L.theta_hat(j));
-  std::string code = block("sigma_theta(||theta_hat||)", "std::sqrt(" + norm2 + ")", par_ref(L.M_theta()),
-                           par_ref(L.sigma_s_theta()), [](int k) { return "sigma_theta_d" + std::to_string(k); });
-  code += "  [[maybe_unused]] const double inv_norm_theta_hat = (" + norm2 + ") > 0.0 ? 1.0 / std::sqrt(" + norm2 + ") : 0.0;\n";
-  code += block("sigma_rho(|rho_hat|)", "std::fabs(" + in_ref(L.rho_hat()) + ")", par_ref(L.M_rho()), par_ref(L.sigma_s_rho()),
-                [](int k) { return "sigma_rho_d" + std::to_string(k); });
-  code += "  [[maybe_unused]] const double sgn_rho_hat = " + in_ref(L.rho_hat()) + " < 0.0 ? -1.0 : 1.0;\n";
-  d.aux_code = code;
+  auto code = [&](bool c) {
+    const std::string std_ = c ? "" : "std::", unused = c ? "" : "[[maybe_unused]] ";
+    std::string text = block(c, "sigma_theta(||theta_hat||)", std_ + "sqrt(" + norm2 + ")", par_ref(L.M_theta()),
+                             par_ref(L.sigma_s_theta()), [](int k) { return "sigma_theta_d" + std::to_string(k); });
+    text += "  " + unused + "const double inv_norm_theta_hat = (" + norm2 + ") > 0.0 ? 1.0 / " + std_ + "sqrt(" + norm2 +
+            ") : 0.0;\n";
+    text += block(c, "sigma_rho(|rho_hat|)", std_ + "fabs(" + in_ref(L.rho_hat()) + ")", par_ref(L.M_rho()),
+                  par_ref(L.sigma_s_rho()), [](int k) { return "sigma_rho_d" + std::to_string(k); });
+    text += "  " + unused + "const double sgn_rho_hat = " + in_ref(L.rho_hat()) + " < 0.0 ? -1.0 : 1.0;\n";
+    if (c) text += "  (void)inv_norm_theta_hat;\n  (void)sgn_rho_hat;\n";
+    return text;
+  };
+  d.aux_code = code(false);
+  d.aux_code_c = code(true);
 }
 // The recursion of spec sections 2-4, one member function per step or
 // quantity. Node ids follow the order of construction and the output

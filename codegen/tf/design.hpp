@@ -40,9 +40,10 @@ struct Design {
   Vec theta_hat_dot;
   std::vector<int> unknown;     // θ index of θ̂ entry k (0-based)
   // Robust design: the connecting function's smoothness r (C^r smoothstep
-  // of degree 2r+1) and the C++ that computes the function variables.
+  // of degree 2r+1) and the C++ (C99: aux_code_c) that computes the
+  // function variables.
   int sigma_smoothness = 0;
-  std::string aux_code;
+  std::string aux_code, aux_code_c;
 
   Ex var(std::uint32_t v) const { return {dag.get(), dag->var(v)}; }
 
