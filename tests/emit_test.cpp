@@ -5,6 +5,7 @@
 // what a new front end writes to emit a controller header; its Jacobian
 // comes the same way (emit_jacobian, values_jacobian, jacobian_json).
 #include "emit/manifest.hpp"
+#include "emit/mex.hpp"
 #include "emit/render.hpp"
 #include "emit/unit.hpp"
 
@@ -125,4 +126,35 @@ TEST_CASE("the emission core emits the Jacobian d out[k] / d in[i], nonzero entr
         "  jac[0] = -k_1;  // d u / d x[1]\n"
         "  jac[1] = -3.0f*k_2*(x_2*x_2);  // d u / d x[2]\n"
         "  jac[2] = k_1*t0;  // d v / d x[1]\n");
+}
+
+// The MEX gateway is the core's, generic over the slots (issue 16,
+// docs/matlab.md): the outputs grouped by base name in slot order, the
+// group table and the checks in NAME_mex.c, the names in NAME_slots.m.
+TEST_CASE("emit: the MEX gateway of any slots", "[emit][mex]") {
+  const std::vector<OutputGroup> g = output_groups({"u", "theta_hat_dot[1]", "theta_hat_dot[2]", "rho_hat_dot", "z[1]"});
+  REQUIRE(g.size() == 4);
+  CHECK((g[1].name == "theta_hat_dot" && g[1].first == 1 && g[1].count == 2));
+  CHECK((g[3].name == "z" && g[3].first == 4 && g[3].count == 1));
+  CHECK_THROWS_AS(output_groups({"u[1]", "w", "u[2]"}), std::logic_error);  // two outputs named u
+
+  Slots s;
+  s.in = {"x[1]", "x[2]"};
+  s.out = {"u[1]", "u[2]", "w"};
+  const auto files = mex_files({"cubic", "cubic.h", "tfgen test", "tfgen test --lang mex"}, s);
+  REQUIRE(files.size() == 2);
+  CHECK(files[0].first == "cubic_mex.c");
+  const std::string& c = files[0].second;
+  CHECK(c.find("#include \"cubic.h\"") != std::string::npos);
+  CHECK(c.find("static const int cubic_mex_first[cubic_MEX_GROUPS] = {0, 2};") != std::string::npos);
+  CHECK(c.find("static const int cubic_mex_count[cubic_MEX_GROUPS] = {2, 1};") != std::string::npos);
+  for (const char* id : {"cubic:nargin", "cubic:nargout", "cubic:notDouble", "cubic:complex", "cubic:sparse", "cubic:numel"})
+    CHECK(c.find(std::string("mexErrMsgIdAndTxt(\"") + id + "\"") != std::string::npos);
+  CHECK(c.find("{{") == std::string::npos);
+  CHECK(files[1].first == "cubic_slots.m");
+  const std::string& m = files[1].second;
+  CHECK(m.rfind("function s = cubic_slots()\n", 0) == 0);
+  CHECK(m.find("s.in = {'x[1]', 'x[2]'};\ns.par = {};\ns.out = {'u[1]', 'u[2]', 'w'};\ns.groups = {'u', 'w'};\n") !=
+        std::string::npos);
+  CHECK(mex_files({"cubic", "cubic.h", "tfgen test", "tfgen test --lang mex"}, s) == files);  // deterministic
 }

@@ -3,7 +3,7 @@
 # manifest values and atomic writing, and the narrow interface a front end
 # uses (unit.hpp). It knows nothing of any controller design.
 add_library(tfgen_emit STATIC dag.cpp lower.cpp printer.cpp render.cpp unit.cpp manifest.cpp write.cpp numbers.cpp
-  from_ginac.cpp)
+  from_ginac.cpp mex.cpp)
 # Include root codegen/: every include names its layer ("emit/dag.hpp").
 target_include_directories(tfgen_emit PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/codegen>)
 target_link_libraries(tfgen_emit PUBLIC PkgConfig::GINAC fmt::fmt nlohmann_json::nlohmann_json)
@@ -27,3 +27,7 @@ function(tfgen_embed_templates target header function)
     COMMENT "Embedding templates")
   target_sources(${target} PRIVATE ${out})
 endfunction()
+
+# The core's own templates: the MEX gateway of every front end (emit/mex.hpp).
+tfgen_embed_templates(tfgen_emit "emit/templates.hpp" emit_template_text
+  ${PROJECT_SOURCE_DIR}/templates/mex.c.in ${PROJECT_SOURCE_DIR}/templates/slots.m.in)
