@@ -38,13 +38,17 @@ expect_error "not an input of the control law" --n 3 --rho 3 --sensitivity zeta1
 expect_error "expected 3" --n 3 --rho 3 --sensitivity eta1 --k 1,2
 expect_error "malformed number" --n 3 --rho 3 --sensitivity eta1 --k 1,x,2
 expect_error "not 'text' or 'json'" --n 3 --rho 3 --sensitivity eta1 --format xml
-expect_error "not 'cpp' or 'c'" --n 3 --rho 3 --lang fortran
+expect_error "not 'cpp', 'c' or 'mex'" --n 3 --rho 3 --lang fortran
 expect_error "not 'double' or 'float'" --n 3 --rho 3 --scalar half
 expect_error "not 'euler' or 'rk4'" --n 3 --rho 3 --step midpoint
 expect_error "not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --lang c
-expect_error "not available for --design robust" --n 4 --rho 2 --design robust --lang c
-expect_error "not available for --design robust" --n 4 --rho 2 --design robust --scalar float
-expect_error "not available for --design robust" --n 4 --rho 2 --design robust --lang c --scalar float
+# The robust design has the C variant (issue 16: --lang mex wraps it), not float.
+expect_error "--scalar float is not available for --design robust" --n 4 --rho 2 --design robust --scalar float
+expect_error "--scalar float is not available for --design robust" --n 4 --rho 2 --design robust --lang c --scalar float
+# --lang mex (docs/matlab.md) is the C variant in double: float contradicts it.
+expect_error "--lang mex and --scalar float contradict" --n 3 --rho 3 --lang mex --scalar float
+expect_error "--lang mex and --scalar float contradict" --n 4 --rho 2 --design robust --lang mex --scalar float
+expect_error "--lang applies to the controller, not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --lang mex
 # One rule for options (issue 10): an option without effect names the option
 # it needs, contradictory options name both, and nothing is written.
 expect_error "--k needs --sensitivity" --n 3 --rho 3 --k 3,3,1
@@ -59,7 +63,7 @@ expect_error "--sensitivity analyses the ideal design only, not --design robust"
 expect_error "--scalar applies to the controller, not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --scalar float
 expect_error "--step applies to the controller, not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --step rk4
 expect_error "--jacobian applies to the controller, not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --jacobian
-expect_error "not available for --design robust" --n 4 --rho 2 --design robust --jacobian --lang c
+expect_error "--scalar float is not available for --design robust" --n 4 --rho 2 --design robust --jacobian --lang c --scalar float
 expect_error "--version takes no other option \(got --n\)" --version --n 3
 # K(s) = s^n + k1 s^(n-1) + ... + kn must be Hurwitz: zero gains (the case
 # that printed "not derived (--no-leading)"), a negative gain, k1 k2 = k3

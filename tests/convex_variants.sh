@@ -75,7 +75,7 @@ refuse() {  # refuse pattern args...
 ex=$src/examples/convex
 refuse "--step: u\(x\) is a static state feedback" sos "$ex/ex6_4.json" --step rk4
 refuse "--step: u\(x\) is a static state feedback" lmi "$ex/pendulum.json" --step euler
-refuse "--lang 'fortran' is not 'cpp' or 'c'" lmi "$ex/pendulum.json" --lang fortran
+refuse "--lang 'fortran' is not 'cpp', 'c' or 'mex'" lmi "$ex/pendulum.json" --lang fortran
 refuse "--scalar 'half' is not 'double' or 'float'" sos "$ex/ex6_4.json" --scalar half
 refuse "--lang shapes an emitted controller and --check writes none" sos "$ex/ex6_4.json" --lang c --check "u=-x1"
 refuse "--scalar shapes an emitted controller and --certificate writes none" sos --certificate "$tmp/x.json" --scalar float

@@ -63,7 +63,7 @@ void add_options(CLI::App& app, Args& a) {
                  "controller name, a C identifier that is not a keyword, not reserved and not std\n"
                  "(default: tf_n<n>_m<m>; e.g. --name plant_ctl)");
   app.add_option("--design", a.design, "ideal (spec section 3, default) or robust (spec section 4: sigma-modification, g0)");
-  app.add_option("--lang", a.lang, "cpp (default: NAME.hpp, namespace NAME) or c (NAME.h, C99, static inline\nfunctions prefixed NAME_) (e.g. --lang c)");
+  app.add_option("--lang", a.lang, "cpp (default: NAME.hpp, namespace NAME), c (NAME.h, C99, static inline\nfunctions prefixed NAME_) or mex (NAME.h and the MATLAB/Octave gateway NAME_mex.c,\nNAME_slots.m; double only) (e.g. --lang c)");
   app.add_option("--scalar", a.scalar, "double (default) or float: the type of every slot, float literals and\nfloat math functions throughout (e.g. --scalar float)");
   app.add_option("--step", a.step,
                  "also write NAME_step.hpp (C: NAME_step.h): a caller-owned State and\n"
@@ -123,9 +123,12 @@ tfgen::DesignKind design_kind(const std::string& design) {
 tfgen::OutputOptions output_options(const CLI::App& app, const Args& a) {
   tfgen::OutputOptions output;
   if (a.lang == "c") output.lang = tfgen::Lang::C;
-  else if (a.lang != "cpp") throw SpecError("--lang '" + a.lang + "' is not 'cpp' or 'c'");
+  else if (a.lang == "mex") output.lang = tfgen::Lang::C, output.mex = true;  // NAME.h and its gateway
+  else if (a.lang != "cpp") throw SpecError("--lang '" + a.lang + "' is not 'cpp', 'c' or 'mex'");
   if (a.scalar == "float") output.scalar = tfgen::Scalar::Float;
   else if (a.scalar != "double") throw SpecError("--scalar '" + a.scalar + "' is not 'double' or 'float'");
+  if (output.mex && output.scalar == tfgen::Scalar::Float)
+    throw SpecError("--lang mex and --scalar float contradict: MATLAB and Octave pass doubles to a MEX function");
   if (a.step == "euler") output.step = tfgen::StepMethod::Euler;
   else if (a.step == "rk4") output.step = tfgen::StepMethod::RK4;
   else if (given(app, "--step")) throw SpecError("--step '" + a.step + "' is not 'euler' or 'rk4'");
@@ -159,13 +162,10 @@ void check_sensitivity_combination(const CLI::App& app, const Args& a, tfgen::De
     throw SpecError("--name has no effect with --degrees-only, which writes no file");
 }
 
-// The robust design is printed as C++ in double only (tfgen::generate).
+// The robust design is printed in double only (tfgen::generate).
 void check_robust_variant(tfgen::DesignKind kind, const Args& a) {
-  if (kind != tfgen::DesignKind::Robust) return;
-  const bool c = a.lang == "c", f = a.scalar == "float";
-  if (c || f)
-    throw SpecError(std::string(c && f ? "--lang c and --scalar float are" : c ? "--lang c is" : "--scalar float is") +
-                    " not available for --design robust yet");
+  if (kind == tfgen::DesignKind::Robust && a.scalar == "float")
+    throw SpecError("--scalar float is not available for --design robust yet");
 }
 
 // An explicit --name or --out must say something; --name "" is not the default.

@@ -112,6 +112,7 @@ int run_lmi(int argc, char** argv) {
   ControllerCode code = lmi_code(pr, r, command);
   code.variant = variant;
   code.jacobian = va.jacobian;
+  code.mex = va.mex();
   const EmittedFiles f = emit_controller(code);
   write_files(out, f);
   for (const auto& [name, text] : f.files) std::printf("wrote %s/%s\n", out.c_str(), name.c_str());

@@ -4,6 +4,7 @@
 
 #include "convex/templates.hpp"
 #include "emit/manifest.hpp"
+#include "emit/mex.hpp"
 #include "emit/render.hpp"
 #include "emit/unit.hpp"
 #include "emit/write.hpp"
@@ -44,9 +45,11 @@ std::string upper(std::string s) {
   return s;
 }
 
-// " --lang c", " --scalar float" as the command line gave them (none for the defaults).
-std::string variant_flags(const Variant& v) {
-  return std::string(v.lang == Lang::C ? " --lang c" : "") + (v.scalar == Scalar::Float ? " --scalar float" : "");
+// " --lang c" (or mex), " --scalar float" as the command line gave them (none for the defaults).
+std::string variant_flags(const ControllerCode& c) {
+  const Variant& v = c.variant;
+  return std::string(c.mex ? " --lang mex" : v.lang == Lang::C ? " --lang c" : "") +
+         (v.scalar == Scalar::Float ? " --scalar float" : "");
 }
 
 // jacobian() of the header (templates/jacobian.hpp.in, C: jacobian.h.in).
@@ -96,7 +99,7 @@ EmittedFiles emit_controller(const ControllerCode& c) {
   std::map<std::string, std::string> v = values(S, em);
   if (S.par.empty()) v["par_list"] = "(none)";
   v["jacobian"] = jac ? jacobian_text(c, S, *jac) : "";
-  const std::string command = c.command + variant_flags(c.variant) + (c.jacobian ? " --jacobian" : "");
+  const std::string command = c.command + variant_flags(c) + (c.jacobian ? " --jacobian" : "");
   v.insert({{"name", c.name}, {"kind", c.kind}, {"version", TFGEN_VERSION}, {"command", command},
             {"certified", c.certified}, {"law_note", c.kind == "lmi" ? " = K x" : " = c(x)/a(x)"},
             {"guard", upper("TFGEN_" + c.name + (in_c ? "_H" : "_HPP"))}, {"par_names_decl", par_names_cpp(c)},
@@ -108,12 +111,15 @@ EmittedFiles emit_controller(const ControllerCode& c) {
   m["name"] = c.name;
   m["generator"] = std::string("tfgen ") + TFGEN_VERSION;
   m["kind"] = c.kind;
-  m["lang"] = in_c ? "c" : "cpp";
+  m["lang"] = c.mex ? "mex" : in_c ? "c" : "cpp";
   m["scalar"] = em.scalar;
   for (const auto& [k, val] : c.manifest.items()) m[k] = val;
   m["ops"] = em.body.ops.total();
   if (jac) m["jacobian"] = jacobian_json(S, *jac);
   f.files.emplace_back(c.name + ".json", m.dump(2) + "\n");
+  if (c.mex)
+    for (auto& file : mex_files({c.name, c.name + ".h", std::string("tfgen ") + TFGEN_VERSION, command}, S))
+      f.files.push_back(std::move(file));
   return f;
 }
 

@@ -23,6 +23,7 @@ struct ControllerCode {
   nlohmann::ordered_json manifest;          // everything but name, generator, kind
   Variant variant;                          // --lang, --scalar
   bool jacobian = false;                    // --jacobian: also jacobian(in, par, jac) = du/dx
+  bool mex = false;                         // --lang mex (variant C, double): also NAME_mex.c, NAME_slots.m
 };
 
 struct EmittedFiles {
@@ -30,7 +31,8 @@ struct EmittedFiles {
 };
 
 // NAME.hpp (C: NAME.h) and NAME.json; deterministic bytes. With
-// `jacobian`, the header has jacobian() and the manifest its "jacobian".
+// `jacobian`, the header has jacobian() and the manifest its "jacobian";
+// with `mex`, the core's MEX gateway follows (emit/mex.hpp).
 EmittedFiles emit_controller(const ControllerCode& c);
 
 // Writes every file or none (temporary files renamed at the end).

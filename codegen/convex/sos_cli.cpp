@@ -26,7 +26,7 @@ struct SosArgs {
   std::string file, out = ".", check, certificate;
   int digits = 5;
   Variant variant;
-  bool jacobian = false;
+  bool jacobian = false, mex = false;
   bool stats = false;
 };
 
@@ -229,6 +229,7 @@ int run_synthesis(const Problem& pr, const SosArgs& a) {
   ControllerCode code = density_code(pr, s, cert, "tfgen sos " + a.file, exact, chk.claim);
   code.variant = a.variant;
   code.jacobian = a.jacobian;
+  code.mex = a.mex;
   EmittedFiles f = emit_controller(code);
   f.files.emplace_back(pr.name + ".certificate.json", cert.dump(2) + "\n");
   write_files(a.out, f);
@@ -272,6 +273,7 @@ int run_sos(int argc, char** argv) {
   if (const auto rc = parse_subcommand(app, argc, argv)) return *rc;
   a.variant = variant_of(app, va);
   a.jacobian = va.jacobian;
+  a.mex = va.mex();
   if (!a.certificate.empty()) refuse_variant(app, "--certificate");
   if (!a.check.empty()) refuse_variant(app, "--check");
   if (a.stats && (!a.check.empty() || !a.certificate.empty()))

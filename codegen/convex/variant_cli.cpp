@@ -19,8 +19,9 @@ bool given(const CLI::App& app, const char* option) { return app.count(option) >
 }  // namespace
 
 void add_variant_options(CLI::App& app, VariantArgs& a) {
-  app.add_option("--lang", a.lang, "cpp (default: NAME.hpp, namespace NAME) or c (NAME.h, C99, static inline\n"
-                                   "functions prefixed NAME_) (e.g. --lang c)");
+  app.add_option("--lang", a.lang, "cpp (default: NAME.hpp, namespace NAME), c (NAME.h, C99, static inline\n"
+                                   "functions prefixed NAME_) or mex (NAME.h and the MATLAB/Octave gateway\n"
+                                   "NAME_mex.c, NAME_slots.m; double only) (e.g. --lang c)");
   app.add_option("--scalar", a.scalar, "double (default) or float: the type of every slot, float literals and\n"
                                        "float math functions throughout (e.g. --scalar float)");
   app.add_flag("--jacobian", a.jacobian, "also emit jacobian(in, par, jac): du[k]/dx[i] at jac[k * N_IN + i], and\n"
@@ -32,10 +33,12 @@ Variant variant_of(const CLI::App& app, const VariantArgs& a) {
   if (given(app, "--step"))
     throw InputError("--step: u(x) is a static state feedback with no state of its own to integrate; leave --step out");
   Variant v;
-  if (a.lang == "c") v.lang = Lang::C;
-  else if (a.lang != "cpp") throw InputError("--lang '" + a.lang + "' is not 'cpp' or 'c'");
+  if (a.lang == "c" || a.lang == "mex") v.lang = Lang::C;  // mex: NAME.h and its gateway (ControllerCode::mex)
+  else if (a.lang != "cpp") throw InputError("--lang '" + a.lang + "' is not 'cpp', 'c' or 'mex'");
   if (a.scalar == "float") v.scalar = Scalar::Float;
   else if (a.scalar != "double") throw InputError("--scalar '" + a.scalar + "' is not 'double' or 'float'");
+  if (a.lang == "mex" && v.scalar == Scalar::Float)
+    throw InputError("--lang mex and --scalar float contradict: MATLAB and Octave pass doubles to a MEX function");
   return v;
 }
 

@@ -19,6 +19,7 @@ std::optional<int> parse_subcommand(CLI::App& app, int argc, char** argv);
 struct VariantArgs {
   std::string lang = "cpp", scalar = "double", step;
   bool jacobian = false;  // --jacobian (ControllerCode::jacobian)
+  bool mex() const { return lang == "mex"; }  // --lang mex (ControllerCode::mex)
 };
 
 void add_variant_options(CLI::App& app, VariantArgs& a);

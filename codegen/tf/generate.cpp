@@ -2,6 +2,7 @@
 
 #include "emit/lower.hpp"
 #include "emit/manifest.hpp"
+#include "emit/mex.hpp"
 #include "emit/render.hpp"
 #include "emit/write.hpp"
 #include "tf/step.hpp"
@@ -14,6 +15,7 @@
 
 #include <cctype>
 #include <optional>
+#include <stdexcept>
 
 namespace tfgen {
 namespace {
@@ -36,7 +38,7 @@ std::string design_name(const Spec& spec) { return spec.design == DesignKind::Ro
 // the robust design are computed before it, as in eval.
 std::string render_jacobian(const Design& d, const OutputOptions& opt, const Emitted& j) {
   std::map<std::string, std::string> v = values_jacobian(d.layout, j);
-  v["jac_reads"] += d.aux_code;
+  v["jac_reads"] += opt.lang == Lang::C ? d.aux_code_c : d.aux_code;
   v["name"] = d.spec.name;
   v["scalar"] = j.scalar;
   return render(template_text(opt.lang == Lang::C ? "jacobian.h.in" : "jacobian.hpp.in"), v);
@@ -49,7 +51,7 @@ std::string render_header(const Design& d, const OutputOptions& opt, const Emitt
   const Layout& L = d.layout;
   const bool c = opt.lang == Lang::C;
   std::map<std::string, std::string> v = values(L, e);
-  v["reads"] += d.aux_code;
+  v["reads"] += c ? d.aux_code_c : d.aux_code;
   v["jacobian"] = j ? render_jacobian(d, opt, *j) : "";
   v.insert({
       {"name", spec.name},
@@ -109,7 +111,8 @@ std::string canonical_command(const Spec& spec) {
 
 std::string canonical_command(const Spec& spec, const OutputOptions& opt, bool with_step) {
   std::string cmd = canonical_command(spec);
-  if (opt.lang == Lang::C) cmd += " --lang c";
+  if (opt.mex) cmd += " --lang mex";
+  else if (opt.lang == Lang::C) cmd += " --lang c";
   if (opt.scalar == Scalar::Float) cmd += " --scalar float";
   if (with_step && opt.step != StepMethod::None) cmd += opt.step == StepMethod::Euler ? " --step euler" : " --step rk4";
   if (!with_step && opt.jacobian) cmd += " --jacobian";
@@ -120,10 +123,12 @@ Generated generate(const Spec& spec, const OutputOptions& opt) { return generate
 
 Generated generate(const Design& d, const OutputOptions& opt) {
   const Spec& spec = d.spec;
-  // The robust design's function variables are written as C++ in double
-  // (Design::aux_code); the C and float variants cannot print them yet.
-  if (!d.aux_code.empty() && (opt.lang != Lang::Cpp || opt.scalar != Scalar::Double))
-    throw SpecError("--lang c and --scalar float are not available for --design robust yet");
+  // The robust design's function variables are written in double
+  // (Design::aux_code, aux_code_c); the float variant cannot print them yet.
+  if (!d.aux_code.empty() && opt.scalar != Scalar::Double)
+    throw SpecError("--scalar float is not available for --design robust yet");
+  if (opt.mex && (opt.lang != Lang::C || opt.scalar != Scalar::Double))
+    throw std::logic_error("--lang mex is the C variant in double");
   const Emitted e = emit(*d.dag, d.layout, d.out, opt);  // adds sub-product nodes to the DAG
   std::optional<Emitted> j;  // after eval's: its code stays as without --jacobian
   if (opt.jacobian) j = emit_jacobian(*d.dag, d.layout, d.out, opt);
@@ -143,6 +148,9 @@ Generated generate(const Design& d, const OutputOptions& opt) {
     g.step = render_step(d, opt);
   }
   g.manifest = render_manifest(d, e, j ? &*j : nullptr);
+  if (opt.mex)
+    g.mex = mex_files({spec.name, g.header_file, std::string("tfgen ") + TFGEN_VERSION, canonical_command(spec, opt, false)},
+                      d.layout);
   return g;
 }
 
@@ -156,6 +164,7 @@ OpCount control_op_count(const Spec& spec) {
 void write_atomically(const std::string& dir, const Generated& g) {
   std::vector<OutputFile> files = {{g.header_file, g.header}, {g.manifest_file, g.manifest}};
   if (!g.step_file.empty()) files.push_back({g.step_file, g.step});
+  for (const auto& [name, text] : g.mex) files.push_back({name, text});
   write_atomically(dir, files);
 }
 

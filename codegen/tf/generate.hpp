@@ -8,6 +8,8 @@
 #include "tf/spec.hpp"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace tfgen {
 
@@ -22,12 +24,16 @@ struct OutputOptions : Variant {
   StepMethod step = StepMethod::None;
   // Also jacobian(in, par, jac) in the header and "jacobian" in the manifest.
   bool jacobian = false;
+  // --lang mex: lang is C (NAME.h) and the core's MEX gateway is written
+  // beside it (NAME_mex.c, NAME_slots.m; emit/mex.hpp, docs/matlab.md).
+  bool mex = false;
 };
 
 struct Generated {
   std::string header_file, manifest_file;  // file names
   std::string header, manifest;            // contents
   std::string step_file, step;             // empty unless OutputOptions::step
+  std::vector<std::pair<std::string, std::string>> mex;  // (file, text): NAME_mex.c, NAME_slots.m with --lang mex
   std::size_t dag_nodes = 0;               // nodes in the whole DAG
   std::size_t reachable_nodes = 0;         // nodes the outputs use
   std::size_t temps = 0;
