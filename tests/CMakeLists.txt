@@ -255,3 +255,11 @@ add_test(NAME docs_state_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/state_report.sh
           ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/docs/convex-loops.md)
 set_tests_properties(docs_state_stale PROPERTIES LABELS "docs;slow" TIMEOUT 900)
+
+# MATLAB/Octave (issue 16 part 1, docs/matlab.md): tfgen --lang mex for every
+# kind of controller, built with mkoctfile --mex; the MEX equals the C++ eval
+# bit for bit, bad arguments are Octave errors, Chapter 5's loop with ode45
+# agrees with tfsim. Skipped (77) only without mkoctfile.
+add_test(NAME mex COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mex.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mex_work)
+set_tests_properties(mex PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "CXX=${CMAKE_CXX_COMPILER};CC=${CMAKE_C_COMPILER}")
