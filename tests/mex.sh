@@ -66,6 +66,9 @@ check pendulum 5 lmi "$src/examples/convex/pendulum.json"
 check ex6_4 6 sos "$src/examples/convex/ex6_4.json"
 check ex6_5 7 sos "$src/examples/convex/ex6_5.json"
 check rational 8 sos "$src/examples/convex/rational.json"
+check kkk_x1sq 9 strict "$src/examples/strict/kkk_x1sq.json"
+check dc_motor 10 strict "$src/examples/strict/dc_motor.json"
+check strict_pendulum 11 strict "$src/examples/strict/pendulum.json" --name strict_pendulum
 
 # Chapter 5's loop: ode45 in Octave around the MEX against tfsim, 4 s.
 ch5=$work/ch5
@@ -74,8 +77,9 @@ if "$tfsim" --n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --gains kappa=0.5 
    octave_run "addpath('$src/tests/mex'); addpath('$work/lin_n3/mex'); ch5_loop('lin_n3', '$ch5/run/trajectory.csv');" >"$work/ch5.txt" 2>&1
 then ok "$(cat "$work/ch5.txt")"; else bad "ch5 loop: $(tail -n 3 "$work/tfsim.txt" 2>&1; tail -n 3 "$work/ch5.txt" 2>&1)"; fi
 
-# Option rules: MEX is double; the sensitivity analysis writes no controller.
-for args in "--n 3 --rho 3 --lang mex --scalar float" "lmi $src/examples/convex/pendulum.json --lang mex --scalar float"; do
+# Option rules: MEX is double (tfgen, tfgen lmi, tfgen strict).
+for args in "--n 3 --rho 3 --lang mex --scalar float" "lmi $src/examples/convex/pendulum.json --lang mex --scalar float" \
+            "strict $src/examples/strict/kkk_x1sq.json --lang mex --scalar float"; do
   out=$("$tfgen" $args --out "$work/none" 2>&1); rc=$?
   if [ $rc -eq 2 ] && echo "$out" | grep -q -- "--lang mex and --scalar float contradict" && [ ! -e "$work/none" ]; then
     ok "tfgen $args: exit 2, one line, nothing written"

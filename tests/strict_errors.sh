@@ -46,7 +46,7 @@ expect keyword_name 'name: missing, or not a C identifier' '{"name": "int", "sta
 expect not_object 'must be a JSON object' '[1, 2]'
 ok="{$good, \"phi\": [[\"x1\"], [\"0\"]]}"
 expect bad_step "--step 'midpoint' is not 'euler' or 'rk4'" "$ok" --step midpoint
-expect bad_lang "--lang 'fortran' is not 'cpp' or 'c'" "$ok" --lang fortran
+expect bad_lang "--lang 'fortran' is not 'cpp', 'c' or 'mex'" "$ok" --lang fortran
 expect bad_scalar "--scalar 'half' is not 'double' or 'float'" "$ok" --scalar half
 expect bad_name "--name 'int' is not a C identifier" "$ok" --name int
 expect unknown_option 'unrecognised\|extras\|--frobnicate' "$ok" --frobnicate

@@ -28,7 +28,8 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("FILE", a.file, "problem file (JSON, spec strict-feedback.md section 4)")->required();
   app.add_option("--out", a.out, "output directory, created if missing (default: .)");
   app.add_option("--name", a.name, "controller name, a C identifier (default: the file's \"name\")");
-  app.add_option("--lang", a.lang, "cpp (default: NAME.hpp, namespace NAME) or c (NAME.h, C99, prefix NAME_)");
+  app.add_option("--lang", a.lang, "cpp (default: NAME.hpp, namespace NAME), c (NAME.h, C99, prefix NAME_) or mex\n"
+                                   "(NAME.h and the MATLAB/Octave gateway NAME_mex.c, NAME_slots.m; double only)");
   app.add_option("--scalar", a.scalar, "double (default) or float: the type of every slot");
   app.add_option("--step", a.step, "also write NAME_step.hpp (C: NAME_step.h): theta_hat integrated over one\n"
                                    "control period by euler or rk4, x and yr held (e.g. --step rk4)");
@@ -39,8 +40,11 @@ void add_options(CLI::App& app, Args& a) {
 
 Options options_of(const CLI::App& app, const Args& a) {
   Options o;
-  if (a.lang == "c") o.variant.lang = Lang::C;
-  else if (a.lang != "cpp") throw InputError("--lang '" + a.lang + "' is not 'cpp' or 'c'");
+  if (a.lang == "c" || a.lang == "mex") o.variant.lang = Lang::C;
+  else if (a.lang != "cpp") throw InputError("--lang '" + a.lang + "' is not 'cpp', 'c' or 'mex'");
+  o.mex = a.lang == "mex";
+  if (o.mex && a.scalar == "float")
+    throw InputError("--lang mex and --scalar float contradict: MATLAB and Octave pass doubles to a MEX function");
   if (a.scalar == "float") o.variant.scalar = Scalar::Float;
   else if (a.scalar != "double") throw InputError("--scalar '" + a.scalar + "' is not 'double' or 'float'");
   if (a.step == "euler") o.step = StepMethod::Euler;
@@ -52,7 +56,7 @@ Options options_of(const CLI::App& app, const Args& a) {
   if (a.out.empty()) throw InputError("--out is empty (give a directory, e.g. --out .)");
   // The canonical command for the header: what shapes the files, not where they go.
   o.command = "tfgen strict " + a.file + (app.count("--name") ? " --name " + a.name : "") +
-              (o.variant.lang == Lang::C ? " --lang c" : "") + (o.variant.scalar == Scalar::Float ? " --scalar float" : "") +
+              (o.mex ? " --lang mex" : o.variant.lang == Lang::C ? " --lang c" : "") + (o.variant.scalar == Scalar::Float ? " --scalar float" : "") +
               (o.step ? " --step " + a.step : "") + (a.jacobian ? " --jacobian" : "");
   return o;
 }

@@ -1,6 +1,7 @@
 #include "strict/generate.hpp"
 
 #include "emit/manifest.hpp"
+#include "emit/mex.hpp"
 #include "emit/render.hpp"
 #include "strict/step.hpp"
 #include "strict/templates.hpp"
@@ -114,6 +115,9 @@ Generated generate(const Problem& pr, const Options& o) {
   g.files.emplace_back(pr.name + (c ? ".h" : ".hpp"), header(pr, o, d, em, jac));
   if (o.step) g.files.emplace_back(pr.name + (c ? "_step.h" : "_step.hpp"), render_step(pr, o));
   g.files.emplace_back(pr.name + ".json", manifest(pr, o, d, em, jac));
+  if (o.mex)  // the MATLAB/Octave gateway around NAME.h (emit/mex.hpp, docs/matlab.md)
+    for (auto& f : mex_files({pr.name, pr.name + ".h", std::string("tfgen ") + TFGEN_VERSION, o.command}, d.unit.slots()))
+      g.files.push_back(std::move(f));
   g.ops = em.body.ops;
   g.temps = em.body.temp_count;
   g.dag_nodes = em.reachable_nodes;

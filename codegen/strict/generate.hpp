@@ -20,6 +20,7 @@ struct Options {
   Variant variant;                  // --lang, --scalar
   std::optional<StepMethod> step;   // --step
   bool jacobian = false;            // --jacobian
+  bool mex = false;                 // --lang mex (variant C, double): also the core's NAME_mex.c, NAME_slots.m
   std::string command;              // the command line, canonical, for the header
 };
 
