@@ -39,6 +39,9 @@ check() {
     [ -f "$d/mex/$f" ] || { bad "$id: --lang mex wrote no $f"; return; }
   done
   [ ! -e "$d/mex/$id.hpp" ] || bad "$id: --lang mex also wrote $id.hpp"
+  # Deterministic: a second run writes the same bytes.
+  "$tfgen" "$@" --lang mex --out "$d/mex2" >/dev/null 2>&1
+  if diff -r "$d/mex" "$d/mex2" >/dev/null; then ok "$id: a second run writes the same bytes"; else bad "$id: not deterministic"; fi
   # The C header is the --lang c header but for its Regenerate line.
   "$tfgen" "$@" --lang c --out "$d/c" >/dev/null 2>&1
   if diff <(grep -v 'Regenerate:' "$d/c/$id.h") <(grep -v 'Regenerate:' "$d/mex/$id.h") >/dev/null &&
