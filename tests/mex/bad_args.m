@@ -54,8 +54,9 @@ function n = expect(name, id, call)
     if ~strcmp(err.identifier, [name ':' id])
       error('bad_args:id', 'bad_args: expected %s:%s, got ''%s'': %s', name, id, err.identifier, err.message);
     end
-    if ~strncmp(err.message, [name ': '], numel(name) + 2)
-      error('bad_args:message', 'bad_args: message ''%s'' does not start with ''%s: ''', err.message, name);
+    % Octave puts the function's name before the gateway's message, once.
+    if ~strncmp(err.message, [name ': '], numel(name) + 2) || strncmp(err.message, [name ': ' name ':'], 2 * numel(name) + 3)
+      error('bad_args:message', 'bad_args: message ''%s'' is not ''%s: ...'' (once)', err.message, name);
     end
     n = 1;
     return;
