@@ -284,3 +284,11 @@ add_test(NAME strict_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/strict_errors.sh
 add_test(NAME strict_peer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/strict_peer.py
   $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(strict_peer PROPERTIES TIMEOUT 1800)
+
+# MATLAB/Octave (issue 16 part 1, docs/matlab.md): tfgen --lang mex for every
+# kind of controller, built with mkoctfile --mex; the MEX equals the C++ eval
+# bit for bit, bad arguments are Octave errors, Chapter 5's loop with ode45
+# agrees with tfsim. Skipped (77) only without mkoctfile.
+add_test(NAME mex COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mex.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mex_work)
+set_tests_properties(mex PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "CXX=${CMAKE_CXX_COMPILER};CC=${CMAKE_C_COMPILER}")

@@ -9,8 +9,9 @@
 #include "tf/spec.hpp"
 
 #include <optional>
-
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace tfgen {
 
@@ -28,12 +29,16 @@ struct OutputOptions : Variant {
   // The sampling limits of a tfsim run for the step file's banner
   // (--sampling-from; tf/sampling_from.hpp), or none.
   std::optional<SamplingLimits> sampling;
+  // --lang mex: lang is C (NAME.h) and the core's MEX gateway is written
+  // beside it (NAME_mex.c, NAME_slots.m; emit/mex.hpp, docs/matlab.md).
+  bool mex = false;
 };
 
 struct Generated {
   std::string header_file, manifest_file;  // file names
   std::string header, manifest;            // contents
   std::string step_file, step;             // empty unless OutputOptions::step
+  std::vector<std::pair<std::string, std::string>> mex;  // (file, text): NAME_mex.c, NAME_slots.m with --lang mex
   std::size_t dag_nodes = 0;               // nodes in the whole DAG
   std::size_t reachable_nodes = 0;         // nodes the outputs use
   std::size_t temps = 0;
