@@ -15,6 +15,7 @@ add_subdirectory(tfloop)
 add_subdirectory(report)
 add_subdirectory(building)
 add_subdirectory(state)
+add_subdirectory(strict_loop)
 add_subdirectory(cli)
 
 # The closed-loop runtime as one library (the installed component `runtime`).

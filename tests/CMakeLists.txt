@@ -255,3 +255,20 @@ add_test(NAME docs_state_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/state_report.sh
           ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/docs/convex-loops.md)
 set_tests_properties(docs_state_stale PROPERTIES LABELS "docs;slow" TIMEOUT 900)
+
+# --- the strict-feedback closed loop (issue 15, docs/strict-feedback.md) -----------
+# strict_loop: the reference's derivatives, the loop by hand for n = 1 (V and
+# the identity V(t) - V(0) = -int c z^2 along a run), a broken controller caught.
+add_executable(tfgen_strict_loop_tests main_test.cpp strict_loop_test.cpp)
+target_link_libraries(tfgen_strict_loop_tests PRIVATE tfgen_strict_loop Catch2::Catch2)
+add_test(NAME strict_loop COMMAND tfgen_strict_loop_tests)
+# strict_ref: the design of spec section 2 derived independently in GiNaC (the
+# certainty-equivalence controller with --ce), for strict_run.
+add_executable(strict_ref strict_ref.cpp)
+target_link_libraries(strict_ref PRIVATE PkgConfig::GINAC nlohmann_json::nlohmann_json)
+# strict_run: tfsim strict on every examples/strict problem (tracking, V, theta_hat
+# bounded), the same loop with strict_ref's controller, the textbook example's
+# certainty-equivalence escape against tuning functions, bad options (exit 2).
+add_test(NAME strict_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/strict_run.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim>
+  $<TARGET_FILE:strict_ref> ${PROJECT_SOURCE_DIR})
+set_tests_properties(strict_run PROPERTIES TIMEOUT 900)

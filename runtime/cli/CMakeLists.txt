@@ -20,3 +20,10 @@ target_link_libraries(tfgen_state_cli PUBLIC tfgen_state tfgen_convex CLI11::CLI
 target_include_directories(tfgen_state_cli PRIVATE ${PROJECT_SOURCE_DIR}/runtime)
 target_compile_options(tfgen_state_cli PRIVATE -Wall -Wextra)
 target_link_libraries(tfsim PRIVATE tfgen_state_cli)
+
+# `tfsim strict`: the strict-feedback closed loop (issue 15); it generates the plant (tfgen_strict).
+add_library(tfgen_strict_cli STATIC strict_cli.cpp)
+target_link_libraries(tfgen_strict_cli PUBLIC tfgen_strict_loop tfgen_strict CLI11::CLI11)
+target_include_directories(tfgen_strict_cli PRIVATE ${PROJECT_SOURCE_DIR}/runtime)
+target_compile_options(tfgen_strict_cli PRIVATE -Wall -Wextra)
+target_link_libraries(tfsim PRIVATE tfgen_strict_cli)

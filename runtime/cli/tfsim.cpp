@@ -7,6 +7,7 @@
 // building`); this file is the command line.
 #include "cli/building_cli.hpp"
 #include "cli/state_cli.hpp"
+#include "cli/strict_cli.hpp"
 #include "cli/parse_cli.hpp"
 #include "report/session.hpp"
 #include "sim/parse.hpp"
@@ -180,9 +181,12 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "building") return tfgen::rt::building_main(argc - 1, argv + 1);
   // `tfsim state FILE ...`: the Part II closed loops (docs/convex.md).
   if (argc > 1 && std::string(argv[1]) == "state") return tfgen::rt::state_main(argc - 1, argv + 1);
+  // `tfsim strict FILE ...`: the strict-feedback closed loop (docs/strict-feedback.md).
+  if (argc > 1 && std::string(argv[1]) == "strict") return tfgen::rt::strict_main(argc - 1, argv + 1);
   CLI::App app{"tfsim: simulate a tuning-functions adaptive controller in closed loop (docs/runtime.md).\n"
                "`tfsim building --help`: the base-isolated building of Chapter 4 (docs/building.md).\n"
-               "`tfsim state --help`: the closed loops of Part II, convex synthesis (docs/convex.md).",
+               "`tfsim state --help`: the closed loops of Part II, convex synthesis (docs/convex.md).\n"
+               "`tfsim strict --help`: the strict-feedback closed loop, adaptive backstepping (docs/strict-feedback.md).",
                "tfsim"};
   Args a;
   app.add_option("--n", a.n, "plant order n (generates the controller)");
