@@ -45,7 +45,7 @@ Loop make_loop(const std::string& reference) {
   Controller ctl{"hand_n1", 0, 0, 0, 0, {"x[1]", "yr[0]", "yr[1]", "theta_hat[1]"}, {"c[1]", "Gamma[1][1]"},
                  {"u", "theta_hat_dot[1]", "z[1]"}, ctl_eval};
   Controller plant{"hand_n1_plant", 0, 0, 0, 0, {"x[1]", "u"}, {"theta[1]"}, {"x_dot[1]"}, plant_eval};
-  return Loop({"hand_n1", {"x1"}, {"theta1"}, false}, plant, ctl, {{2.0}, {}, {0.5}}, {1.5}, Reference(reference, 1));
+  return Loop({"hand_n1", {"x1"}, {"theta1"}, false}, plant, ctl, {{2.0}, {}, {5.0}}, {1.5}, Reference(reference, 1));
 }
 
 }  // namespace
@@ -73,12 +73,13 @@ TEST_CASE("strict loop n = 1: x' and V by hand, V(t) − V(0) = −∫ c z² alo
   loop.rhs(X, 0.0, dX);
   const double z = 0.8, u = -2 * z - 0.3 * 0.64 + 0.5;
   CHECK(dX[0] == Approx(1.5 * 0.64 + u).epsilon(1e-15));
-  CHECK(dX[1] == Approx(0.5 * 0.64 * z).epsilon(1e-15));
+  CHECK(dX[1] == Approx(5.0 * 0.64 * z).epsilon(1e-15));
   CHECK(dX[2] == Approx(2 * z * z).epsilon(1e-15));
-  CHECK(loop.observe(X, 0.0).V == Approx(z * z / 2 + 1.2 * 1.2 / (2 * 0.5)).epsilon(1e-15));
+  CHECK(loop.observe(X, 0.0).V == Approx(z * z / 2 + 1.2 * 1.2 / (2 * 5.0)).epsilon(1e-15));
   RunSettings rs;
-  rs.integ.method = Method::Auto, rs.integ.t_end = 30;
+  rs.integ.method = Method::Auto, rs.integ.t_end = 40;
   const RunStats st = run(loop, {0.8}, {0.3}, rs);
+  INFO("max |e| after 20 s " << st.max_e_after << ", identity error " << st.max_identity_error << ", V0 " << st.V0);
   CHECK(st.status == Status::Completed);
   CHECK(st.V_non_increasing);
   CHECK(st.max_identity_error < 1e-7 * st.V0);

@@ -2,13 +2,14 @@
 // spec section 2 in GiNaC (no emission core, no DAG), printed as a header of
 // the issue-15 slot contract; for the runtime's tests only.
 //
-//   strict_ref PROBLEM.json OUTDIR [--ce] [--name NAME]
+//   strict_ref PROBLEM.json OUTDIR [--ce [--gradient]] [--name NAME]
 //
 // writes OUTDIR/NAME.hpp and NAME.json (the controller) and NAME_plant.hpp
 // (the true plant of spec section 1). --ce: the certainty-equivalence
 // controller of the textbook comparison (KKK95 Section 4.2's motivation):
 // the same z_i, w_i, τ_i and θ̂̇ = Γ τ_n, but α_i without the tuning terms
 // (∂α_{i−1}/∂θ̂) Γ τ_i and Σ_k (∂α_{k−1}/∂θ̂) Γ w_i z_k, as if θ̂ were θ.
+// --gradient: with the gradient update of the first step, θ̂̇ = Γ w_1 z_1 = Γ τ_1.
 #include <ginac/ginac.h>
 #include <nlohmann/json.hpp>
 
@@ -28,7 +29,7 @@ std::string slot(const std::string& base, int i) { return base + "[" + std::to_s
 
 struct Design {
   int n = 0, p = 0;
-  bool damping = false, ce = false;
+  bool damping = false, ce = false, gradient = false;
   std::vector<symbol> x, yr, th, c, kappa, theta;  // theta: the plant's true θ
   std::vector<std::vector<symbol>> G;
   Vec f, beta_v;  // beta_v: {β}
@@ -52,7 +53,7 @@ ex dtheta_gamma(const Design& d, const ex& alpha, const Vec& v) {
 // Spec section 2: u, θ̂̇ and z_1 … z_n.
 Vec design(const Design& d) {
   ex alpha = 0, z_prev = 0;
-  Vec tau(d.p, ex(0)), z, da_dth;  // da_dth: the α_{k−1} kept for the sum terms
+  Vec tau(d.p, ex(0)), tau1, z;
   std::vector<Vec> w;
   std::vector<ex> alphas{ex(0)};
   for (int i = 0; i < d.n; ++i) {
@@ -61,6 +62,7 @@ Vec design(const Design& d) {
     for (int k = 0; k < i; ++k)
       for (int j = 0; j < d.p; ++j) wi[j] -= alpha.diff(d.x[k]) * d.phi[k][j];
     for (int j = 0; j < d.p; ++j) tau[j] += wi[j] * zi;
+    if (i == 0) tau1 = tau;
     ex ci = d.c[i];
     if (d.damping) ci += d.kappa[i] * dot(wi, wi);
     ex a = -z_prev - ci * zi - d.f[i] - dot(wi, Vec(d.th.begin(), d.th.end()));
@@ -81,7 +83,7 @@ Vec design(const Design& d) {
   Vec out{(alpha + d.yr[d.n]) / d.beta_v[0]};
   for (int j = 0; j < d.p; ++j) {
     ex s = 0;
-    for (int k = 0; k < d.p; ++k) s += d.G[j][k] * tau[k];
+    for (int k = 0; k < d.p; ++k) s += d.G[j][k] * (d.gradient ? tau1[k] : tau[k]);
     out.push_back(s);
   }
   out.insert(out.end(), z.begin(), z.end());
@@ -140,6 +142,7 @@ int main(int argc, char** argv) {
   for (int a = 3; a < argc; ++a) {
     const std::string s = argv[a];
     if (s == "--ce") d.ce = true;
+    else if (s == "--gradient") d.gradient = true;
     else if (s == "--name" && a + 1 < argc) name = argv[++a];
     else return std::cerr << "strict_ref: unknown option " << s << "\n", 2;
   }
@@ -180,7 +183,7 @@ int main(int argc, char** argv) {
   nlohmann::ordered_json m;
   m["design"] = "strict-feedback", m["name"] = name, m["n"] = d.n, m["p"] = d.p, m["states"] = states;
   m["theta"] = thetas, m["problem"] = pb, m["damping"] = d.damping, m["in"] = in, m["par"] = par, m["out"] = out;
-  m["law"] = d.ce ? "certainty-equivalence" : "tuning-functions";
+  m["law"] = d.ce ? (d.gradient ? "certainty-equivalence, gradient update" : "certainty-equivalence") : "tuning-functions";
   std::ofstream(dir + "/" + name + ".json") << m.dump(2) << "\n";
 
   // The plant (spec section 1): in x, u; par θ; out ẋ.

@@ -286,7 +286,7 @@ int strict_main(int argc, char** argv) {
   app.add_option("--rtol", a.rtol, "relative tolerance (default 1e-9)");
   app.add_option("--atol", a.atol, "absolute tolerance (default 1e-12)");
   app.add_option("--sample", a.sample, "output interval in s (default 0.01)");
-  app.add_option("--bound", a.bound, "|x_i|, |theta_hat_j| or |u| above this: diverged, the run stops (default 1e6)");
+  app.add_option("--bound", a.bound, "|x_i| or |theta_hat_j| above this: diverged, the run stops (default 1e6)");
   app.add_option("--transient", a.transient, "max |e| is taken after this time (default t_end / 2)");
   app.add_option("--v-tol", a.v_tol, "V non-increasing: every rise below v_tol (1 + V(0)) (default 1e-6)");
   app.add_option("--max-steps", a.max_steps, "stop after this many steps (default: no limit)");

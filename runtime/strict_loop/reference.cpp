@@ -36,6 +36,7 @@ Reference::Reference(const std::string& text, int n) : text_(text), n_(n) {
     is_step_ = true, A_ = v[0], T_ = v[1];
     return;
   }
+  if (text.empty()) throw BadInput(fmt::format("--reference: empty (give {})", kForms));
   for (const std::string& term : split(text, '+')) {
     if (term.rfind("sin:", 0) != 0) throw BadInput(fmt::format("--reference '{}': '{}' is not {}", text, term, kForms));
     const auto v = numbers(term.substr(4), term);

@@ -18,15 +18,21 @@ const char* status_name(Status s) {
 
 namespace {
 
-// Thrown from the right-hand side when the loop leaves the bound; the
-// integrator's steps shrink towards a finite escape time without end otherwise.
+// Thrown from the visit (a sample beyond the bound or not finite) or from
+// the progress callback (the step size fell below kCollapse t, a few
+// roundings of t: the integrator no longer moves, as it creeps towards a
+// finite escape time; a stiff transient that recovers stays above it).
 struct Escape {
   double t;
   std::string what;
 };
 
-// The first of x, θ̂ and u beyond the bound, or "".
-std::string beyond(const Loop& loop, const double* X, double u, double bound) {
+constexpr double kCollapse = 1e-15;
+
+// The first of x and θ̂ beyond the bound, or "" (u is not checked: the
+// tuning-functions law has gains that grow with powers of x, and u reaches
+// 1e6 in transients that converge).
+std::string beyond(const Loop& loop, const double* X, double bound) {
   const int n = loop.n(), p = loop.p();
   auto out = [&](double v) { return !std::isfinite(v) || std::fabs(v) > bound; };
   for (int i = 0; i < n; ++i)
@@ -34,7 +40,6 @@ std::string beyond(const Loop& loop, const double* X, double u, double bound) {
   for (int j = 0; j < p; ++j)
     if (out(X[n + j]))
       return fmt::format("|{}_hat| = {:.3g}", loop.problem().theta[static_cast<std::size_t>(j)], std::fabs(X[n + j]));
-  if (out(u)) return fmt::format("|u| = {:.3g}", std::fabs(u));
   return {};
 }
 
@@ -70,16 +75,20 @@ RunStats run(const Loop& loop, const std::vector<double>& x0, const std::vector<
   const Rhs f = [&](const double* x, double t, double* dx) {
     loop.rhs(x, t, dx);
     ++st.evaluations;
-    const std::string what = beyond(loop, x, 0, rs.bound);
-    if (!what.empty()) throw Escape{t, what};
   };
   IntegratorOptions opt = rs.integ;
+  opt.progress = [&](double t, long long steps, double h) {
+    if (rs.integ.progress) rs.integ.progress(t, steps, h);
+    if (h < kCollapse * std::max(1.0, std::fabs(t)))
+      throw Escape{t, fmt::format("the step size fell to {:.3g} s after {} steps, below the resolution of t "
+                                  "(a finite escape time, or a loop too stiff to integrate)", h, steps)};
+  };
   opt.jacobian = [&](const double* x, double t, double* J, double* dfdt) { loop.jacobian(x, t, J, dfdt); };
   double V_prev = 0;
   const Visit visit = [&](const std::vector<double>& x, double t) {
     const Sample s = loop.observe(x.data(), t);
-    const std::string what = beyond(loop, x.data(), s.u, rs.bound);
-    if (!what.empty()) throw Escape{t, what};
+    const std::string what = beyond(loop, x.data(), rs.bound);
+    if (!what.empty()) throw Escape{t, what + fmt::format(" > {:.3g}", rs.bound)};
     account(st, loop, t, x.data(), s, V_prev, rs);
     if (sample) sample(t, x.data(), s);
     return true;
@@ -99,7 +108,7 @@ RunStats run(const Loop& loop, const std::vector<double>& x0, const std::vector<
   } catch (const Escape& e) {
     st.status = Status::Diverged;
     st.t_reached = e.t;
-    st.message = fmt::format("diverged at t = {:.6g} s: {} > {:.3g}", e.t, e.what, rs.bound);
+    st.message = fmt::format("diverged at t = {:.6g} s: {}", e.t, e.what);
   }
   return st;
 }

@@ -16,7 +16,7 @@ namespace tfgen::rt::strict {
 
 struct RunSettings {
   IntegratorOptions integ;  // method, t_end, dt, tolerances, sample, limits
-  double bound = 1e6;       // |x_i|, |θ̂_j| or |u| above this (or not finite): diverged, the run stops
+  double bound = 1e6;       // |x_i| or |θ̂_j| above this (or not finite): diverged, the run stops
   double transient = -1;    // max |e| is taken over t >= transient (< 0: t_end / 2)
   double v_tol = 1e-6;      // V non-increasing: every rise between samples below v_tol (1 + V(0))
 };
