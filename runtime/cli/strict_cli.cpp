@@ -182,9 +182,9 @@ Controller load_generated(const tfgen::strict::PlantCode& pc, const Args& a) {
 
 std::string print_line(const strict::RunStats& st, const std::string& name) {
   if (st.status != strict::Status::Completed) return fmt::format("{}: {}", name, st.message);
-  return fmt::format("{}: completed to t = {:.6g} s in {} steps: max |e| after t = {:.4g} s is {:.3g}, V {} "
+  return fmt::format("{}: completed to t = {:.6g} s in {} steps ({} evaluations): max |e| after t = {:.4g} s is {:.3g}, V {} "
                      "({:.3g} -> {:.3g}, identity error {:.2g}), max |theta_hat| = {:.4g}",
-                     name, st.t_reached, st.steps, st.transient, st.max_e_after,
+                     name, st.t_reached, st.steps, st.evaluations, st.transient, st.max_e_after,
                      st.V_non_increasing ? "non-increasing" : fmt::format("ROSE by {:.3g}", st.max_V_rise), st.V0,
                      st.V_end, st.max_identity_error, st.max_theta_hat);
 }

@@ -70,7 +70,7 @@ ordered_json summary(const Loop& loop, const RunSettings& rs, const RunStats& st
   j["status"] = status_name(st.status);
   if (!st.message.empty()) j["message"] = st.message;
   const IntegrationResult& ir = st.integration;
-  j["run"] = {{"t_reached", st.t_reached}, {"steps", st.steps}, {"evaluations", st.evaluations},
+  j["run"] = {{"t_reached", st.t_reached}, {"steps", st.escaped ? ordered_json(nullptr) : ordered_json(st.steps)}, {"evaluations", st.evaluations},
               {"used", method_name(ir.used)}, {"rosenbrock_steps", ir.stiff_steps},
               {"switch", ir.t_switch < 0 ? ordered_json(nullptr) : ordered_json(ir.t_switch)},
               {"wall_seconds", info.wall_seconds}};

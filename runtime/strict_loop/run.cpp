@@ -106,7 +106,7 @@ RunStats run(const Loop& loop, const std::vector<double>& x0, const std::vector<
                                st.integration.t_limit, st.integration.h_limit);
     }
   } catch (const Escape& e) {
-    st.status = Status::Diverged;
+    st.status = Status::Diverged, st.escaped = true;
     st.t_reached = e.t;
     st.message = fmt::format("diverged at t = {:.6g} s: {}", e.t, e.what);
   }

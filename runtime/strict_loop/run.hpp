@@ -30,7 +30,8 @@ struct RunStats {
   Status status = Status::Completed;
   std::string message;       // diverged / limit: what and where
   double t_reached = 0;      // the last time visited (diverged: the time of the escape)
-  long long steps = 0;        // integrator steps (0 when the run diverged inside a step)
+  long long steps = 0;        // integrator steps (unknown when the run stopped inside the integrator: escaped)
+  bool escaped = false;
   long long evaluations = 0;  // of the right-hand side
   IntegrationResult integration;
   double transient = 0;      // the time max_e_after is taken from
