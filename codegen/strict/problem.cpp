@@ -1,6 +1,7 @@
 // Problem files (spec sections 1 and 4).
 #include "strict/problem.hpp"
 
+#include "emit/from_ginac.hpp"
 #include "emit/numbers.hpp"
 
 #include <cln/rational_io.h>
@@ -102,12 +103,32 @@ struct Reader {
     } catch (const std::exception& ex) {
       std::string why = ex.what();
       if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
-      throw InputError(key + ": cannot parse '" + t + "' (" + why + "; the symbols are the states and theta)");
+      const std::string declared = "the symbols are the states and theta";
+      if (const auto q = why.find("symbol \""); q != std::string::npos && why.find("not found") != std::string::npos) {
+        const std::string sym = why.substr(q + 8, why.find('"', q + 8) - q - 8);
+        throw InputError(key + ": undeclared symbol '" + sym + "' in '" + t + "' (" + declared + ")");
+      }
+      throw InputError(key + ": cannot parse '" + t + "' (" + why + "; " + declared + ")");
     }
     for (const auto& s : pr.th)
       if (e.has(s))
         throw InputError(key + ": uses " + s.get_name() + ": theta enters the plant only through phi' theta");
+    convertible(e, key);
     return e;
+  }
+
+  // The DAG takes e (sin, cos, exp, log, tanh, sqrt, rational powers, exact numbers).
+  void convertible(const GiNaC::ex& e, const std::string& key) const {
+    std::vector<std::pair<GiNaC::symbol, std::uint32_t>> vars;
+    for (std::size_t i = 0; i < pr.n(); ++i) vars.emplace_back(pr.x[i], static_cast<std::uint32_t>(i));
+    Dag scratch;
+    try {
+      from_ginac(scratch, e, vars);
+    } catch (const InputError& err) {
+      std::string why = err.what();
+      if (why.rfind("from_ginac: ", 0) == 0) why = why.substr(12);
+      throw InputError(key + ": " + why);
+    }
   }
 
   // e may use x_1..x_allowed only (strict-feedback form, spec section 1).
@@ -182,6 +203,19 @@ void read_beta(const ordered_json& j, Problem& pr, const Reader& rd) {
 
 }  // namespace
 
+bool is_c_name(const std::string& s) {
+  static const std::set<std::string> keywords = {
+      "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum", "extern",
+      "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return", "short", "signed",
+      "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "bool",
+      "class", "namespace", "new", "delete", "template", "this", "true", "false", "std", "operator", "private",
+      "public", "protected", "virtual", "using", "try", "catch", "throw", "friend", "typename", "explicit",
+      "constexpr", "noexcept", "nullptr", "decltype", "static_assert", "mutable", "export", "concept", "requires"};
+  if (s.empty() || keywords.count(s) || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  if (s.size() > 1 && s[0] == '_' && (s[1] == '_' || std::isupper(static_cast<unsigned char>(s[1])))) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
 Problem parse_problem(const ordered_json& j) {
   if (!j.is_object()) throw InputError("the problem must be a JSON object");
   static const std::set<std::string> allowed = {"name", "design", "description", "states", "theta", "f", "phi",
@@ -191,8 +225,8 @@ Problem parse_problem(const ordered_json& j) {
   if (j.contains("design") && j.at("design") != "strict-feedback")
     throw InputError("design: must be \"strict-feedback\" (tfgen strict), got " + j.at("design").dump());
   Problem pr;
-  if (!j.contains("name") || !j.at("name").is_string() || !is_identifier(j.at("name").get<std::string>()))
-    throw InputError("name: missing or not a C identifier");
+  if (!j.contains("name") || !j.at("name").is_string() || !is_c_name(j.at("name").get<std::string>()))
+    throw InputError("name: missing, or not a C identifier (or a keyword or reserved)");
   pr.name = j.at("name").get<std::string>();
   pr.states = names(j, "states");
   pr.theta = names(j, "theta");
