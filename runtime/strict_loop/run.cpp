@@ -99,7 +99,7 @@ RunStats run(const Loop& loop, const std::vector<double>& x0, const std::vector<
     if (st.integration.step_collapsed) {
       st.status = Status::Diverged;
       st.t_reached = st.integration.t_collapse;
-      st.message = st.integration.collapse_message;
+      st.message = fmt::format("diverged at t = {:.6g} s: {}", st.t_reached, st.integration.collapse_message);
     } else if (st.integration.limit_reached) {
       st.status = Status::Limit;
       st.message = fmt::format("{} reached at t = {:.6g} s (step {:.3g} s)", st.integration.limit,
