@@ -8,8 +8,10 @@ add_library(tfgen_sim STATIC
   progress.cpp     # the progress line on a terminal
   plots.cpp        # running gnuplot
   poly.cpp         # polynomials: roots, Hurwitz
-  parse.cpp)       # bad input, numbers, NAME=VALUE lists
+  parse.cpp        # bad input, numbers, NAME=VALUE lists
+  shard.cpp)       # --shard I/N and the shard files merge reads (docs/scale-out.md)
 target_include_directories(tfgen_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/runtime>)
 target_link_libraries(tfgen_sim PUBLIC Eigen3::Eigen Boost::headers fmt::fmt nlohmann_json::nlohmann_json
   ${CMAKE_DL_LIBS})
 target_compile_options(tfgen_sim PRIVATE -Wall -Wextra)
+target_compile_definitions(tfgen_sim PRIVATE TFGEN_VERSION="${PROJECT_VERSION}")

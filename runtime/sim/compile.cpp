@@ -1,6 +1,8 @@
 // Run-time compilation and loading of generated controllers (compile.hpp).
 #include "sim/compile.hpp"
 
+#include "sim/hash.hpp"
+
 #include <dlfcn.h>
 #include <fcntl.h>
 #include <spawn.h>
@@ -36,22 +38,6 @@ std::string env(const char* name) {
   return v ? v : "";
 }
 
-// 64-bit FNV-1a over length-prefixed fields. A cache key, not a security hash.
-struct Fnv1a {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  void bytes(const std::string& s) {
-    for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
-  }
-  void field(const std::string& s) {
-    bytes(std::to_string(s.size()) + ':');
-    bytes(s);
-  }
-  std::string hex() const {
-    char b[17];
-    std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
-    return b;
-  }
-};
 
 bool read_file(const std::string& path, std::string& out) {
   std::error_code ec;
