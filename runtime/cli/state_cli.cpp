@@ -35,7 +35,7 @@ using state::RunSettings;
 using state::Study;
 
 struct Args {
-  std::string problem, controller, out, integrator = "adaptive", portrait, basin, cache, cxx;
+  std::string problem, controller, out, integrator = "adaptive", portrait, basin, cache, cxx, shard;
   std::vector<std::string> x0, param;
   double t_end = 0, dt = 1e-3, rtol = 1e-9, atol = 1e-12, sample = 0.01, bound = 1e6, tol = 1e-3;
   int per_side = 8, threads = 0;
@@ -210,13 +210,56 @@ void portraits(Study& st, const std::vector<std::vector<double>>& ps, const RunS
   }
 }
 
-void basins(Study& st, const std::vector<std::vector<double>>& ps, const RunSettings& rs, int threads, bool quiet) {
+// A basin sample in a shard file (sim/shard.hpp): its initial state and
+// every number of its run, exactly (JSON doubles round-trip; NaN as null).
+json sample_json(const state::BasinSample& s) {
+  const state::RunStats& r = s.stats;
+  return {{"x0", s.x0},
+          {"outcome", static_cast<int>(r.outcome)},
+          {"stats", {num_or_null(r.t_stop), num_or_null(r.final_norm), num_or_null(r.t_converge), num_or_null(r.t_settle),
+                     num_or_null(r.max_u), num_or_null(r.min_G), num_or_null(r.max_Vdot)}},
+          {"steps", r.steps}};
+}
+
+state::BasinSample sample_of(const json& j) {
+  state::BasinSample s;
+  s.x0 = j["x0"].get<std::vector<double>>();
+  state::RunStats& r = s.stats;
+  r.outcome = static_cast<state::Outcome>(j["outcome"].get<int>());
+  double* v[] = {&r.t_stop, &r.final_norm, &r.t_converge, &r.t_settle, &r.max_u, &r.min_G, &r.max_Vdot};
+  for (std::size_t i = 0; i < 7; ++i) *v[i] = num_or_nan(j["stats"][i]);
+  r.steps = j["steps"];
+  return s;
+}
+
+// The basin of parameter value k: run (all samples, or a shard's), or from
+// the shards. Item index of sample s: k * samples + s (docs/scale-out.md).
+state::BasinResult basin_of(const Study& st, std::size_t k, const std::vector<double>& p, const RunSettings& rs,
+                            int threads, Progress& progress, const SweepPlan& plan, json& items) {
+  const long long first = static_cast<long long>(k) * st.samples;
+  state::BasinResult r;
+  if (plan.merged) {
+    for (long long s = 0; s < st.samples; ++s) r.samples.push_back(sample_of(plan.merged->at(first + s).result));
+    state::summarise(r);
+    return r;
+  }
+  std::vector<long long> only;
+  for (long long s = 0; s < st.samples; ++s)
+    if (plan.runs(first + s)) only.push_back(s);
+  auto done = [&](long long d) { progress.items(d, static_cast<long long>(only.size()), "trajectories"); };
+  r = state::basin(*st.system, p, st.box, st.samples, st.seed, rs, threads, done, plan.shard.given ? &only : nullptr);
+  if (plan.shard.given)
+    for (long long s : only) items.push_back({{"index", first + s}, {"result", sample_json(r.samples[static_cast<std::size_t>(s)])}});
+  return r;
+}
+
+void basins(Study& st, const std::vector<std::vector<double>>& ps, const RunSettings& rs, int threads, bool quiet,
+            const SweepPlan& plan, json& items) {
   const state::System& sys = *st.system;
   for (std::size_t k = 0; k < ps.size(); ++k) {
     Progress progress(!quiet && progress_terminal(), fmt::format("basin {} of {}", k + 1, ps.size()), rs.integ.t_end);
-    state::BasinRun b{ps[k], {}, state::basin(sys, ps[k], st.box, st.samples, st.seed, rs, threads, [&](long long d) {
-                        progress.items(d, st.samples, "trajectories");
-                      })};
+    state::BasinRun b{ps[k], {}, basin_of(st, k, ps[k], rs, threads, progress, plan, items)};
+    if (plan.shard.given) continue;  // a shard writes shard.json only
     b.data = "sample,outcome";
     for (const auto& x : sys.problem().states) b.data += "," + x;
     b.data += ",t_converge,final_norm\n";
@@ -256,7 +299,7 @@ void write_study(const Study& st, const fs::path& out, bool no_plots) {
   flush();
 }
 
-int run(const Args& a, const std::string& command) {
+int run(const Args& a, const std::string& command, const SweepCommand& sweep, const SweepPlan& plan) {
   convex::Problem pr;
   try {
     pr = convex::read_problem(a.problem);
@@ -296,7 +339,15 @@ int run(const Args& a, const std::string& command) {
   fs::create_directories(out);
   if (!a.portrait.empty() || a.basin.empty()) trajectories(st, x0s, ps, rs, out, a.quiet);
   if (!a.portrait.empty()) portraits(st, ps, rs, a.per_side);
-  if (!a.basin.empty()) basins(st, ps, rs, threads, a.quiet);
+  json items = json::array();
+  if (!a.basin.empty()) basins(st, ps, rs, threads, a.quiet, plan, items);
+  if (plan.shard.given) {
+    write_shard(out.string(), sweep, plan.shard, items);
+    if (!a.quiet)
+      std::printf("shard %d/%d: %zu samples, wrote %s/shard.json\n", plan.shard.index, plan.shard.count, items.size(),
+                  out.c_str());
+    return 0;
+  }
   write_study(st, out, a.no_plots);
   if (!a.quiet) {
     for (const auto& r : st.runs)
@@ -315,7 +366,7 @@ int run(const Args& a, const std::string& command) {
 
 }  // namespace
 
-int state_main(int argc, char** argv) {
+int state_main(int argc, char** argv, const ShardSet* merged) {
   CLI::App app{"tfsim state: simulate a Part II closed loop x' = f + g u(x) (docs/convex.md)", "tfsim state"};
   Args a;
   app.add_option("problem", a.problem, "the problem file (examples/convex/*.json)")->required();
@@ -337,6 +388,8 @@ int state_main(int argc, char** argv) {
   app.add_option("--samples", a.samples, "basin: initial states per parameter value (default 1000)");
   app.add_option("--seed", a.seed, "basin: seed of the draws (default 1)");
   app.add_option("--threads", a.threads, "basin: threads (default: every core)");
+  auto* shard = app.add_option("--shard", a.shard, "basin: I/N, run the I-th of N slices of the samples into OUT/shard.json; then "
+                                     "`tfsim merge` (docs/scale-out.md)");
   app.add_flag("--linearised", a.linearised, "simulate the linearisation x' = Ax + Bu at 0 instead (Figure 6.2)");
   app.add_flag("--no-plots", a.no_plots, "skip the PNG figures");
   app.add_flag("--quiet", a.quiet, "print nothing on success");
@@ -345,7 +398,14 @@ int state_main(int argc, char** argv) {
   app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
   if (const int rc = parse_command_line(app, argc, argv, "tfsim state"); rc >= 0) return rc;
   try {
-    return run(a, command_line("tfsim state", argc, argv));
+    SweepPlan plan;
+    plan.merged = merged;
+    if (shard->count() > 0) {
+      plan.shard = parse_shard(a.shard);
+      if (a.basin.empty()) throw BadInput("--shard needs --basin (the basin Monte Carlo is the sweep that is sharded)");
+      if (!a.portrait.empty()) throw BadInput("--shard and --portrait contradict: only the basin is sharded; run the portrait alone");
+    }
+    return run(a, command_line("tfsim state", argc, argv), sweep_command("basin", argc, argv), plan);
   } catch (const BadInput& e) {
     std::fprintf(stderr, "tfsim state: error: %s\n", e.what());
     return 2;

@@ -3,8 +3,12 @@
 // runs did: divergence is a result here), 1 a tool failed, 2 bad input.
 #pragma once
 
+#include "sim/shard.hpp"
+
 namespace tfgen::rt {
 
-int state_main(int argc, char** argv);
+// merged: `tfsim merge` of --basin shards (docs/scale-out.md): the samples
+// come from the shards, everything else is this command's.
+int state_main(int argc, char** argv, const ShardSet* merged = nullptr);
 
 }  // namespace tfgen::rt

@@ -28,6 +28,8 @@ double quantile(const std::vector<double>& v, double p) {
 // Diverged before slow before converged; the slowest converged first.
 int rank(const RunStats& s) { return s.outcome == Outcome::Diverged ? 0 : s.outcome == Outcome::Slow ? 1 : 2; }
 
+}  // namespace
+
 void summarise(BasinResult& r) {
   std::vector<double> times;
   for (const auto& s : r.samples) {
@@ -50,8 +52,6 @@ void summarise(BasinResult& r) {
   r.worst = idx;
 }
 
-}  // namespace
-
 std::vector<double> draw(const Box& box, std::uint64_t seed, long long k) {
   std::vector<double> x = box.base;
   for (std::size_t d = 0; d < box.index.size(); ++d) {
@@ -63,14 +63,17 @@ std::vector<double> draw(const Box& box, std::uint64_t seed, long long k) {
 }
 
 BasinResult basin(const System& sys, const std::vector<double>& p, const Box& box, long long count, std::uint64_t seed,
-                  RunSettings settings, int threads, const std::function<void(long long)>& done) {
+                  RunSettings settings, int threads, const std::function<void(long long)>& done,
+                  const std::vector<long long>* only) {
   settings.stop_when_converged = true;
   settings.integ.progress = nullptr;
   BasinResult r;
   r.samples.resize(static_cast<std::size_t>(count));
   std::atomic<long long> next{0}, finished{0};
+  const long long todo = only ? static_cast<long long>(only->size()) : count;
   auto work = [&](bool report) {  // the calling thread also reports
-    for (long long k; (k = next++) < count;) {
+    for (long long j; (j = next++) < todo;) {
+      const long long k = only ? (*only)[static_cast<std::size_t>(j)] : j;
       BasinSample& s = r.samples[static_cast<std::size_t>(k)];
       s.x0 = draw(box, seed, k);
       s.stats = run(sys, s.x0, p, settings);
@@ -83,7 +86,7 @@ BasinResult basin(const System& sys, const std::vector<double>& p, const Box& bo
   work(true);
   for (auto& t : pool) t.join();
   if (done) done(finished);
-  summarise(r);
+  if (!only) summarise(r);
   return r;
 }
 

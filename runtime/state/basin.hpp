@@ -37,8 +37,14 @@ struct BasinResult {
 };
 
 // Runs samples 0 .. count-1 on `threads` threads (each run stops when it
-// converges or diverges); `done` is called now and then with the samples finished.
+// converges or diverges); `done` is called now and then with the samples
+// finished. With `only` (a shard, sim/shard.hpp): just those samples, the
+// others left empty and the result not summarised.
 BasinResult basin(const System& sys, const std::vector<double>& p, const Box& box, long long count, std::uint64_t seed,
-                  RunSettings settings, int threads, const std::function<void(long long)>& done = {});
+                  RunSettings settings, int threads, const std::function<void(long long)>& done = {},
+                  const std::vector<long long>* only = nullptr);
+
+// The counts, quantiles and worst samples of r.samples (basin() does this).
+void summarise(BasinResult& r);
 
 }  // namespace tfgen::rt::state
