@@ -10,6 +10,7 @@
 #include "cli/parse_cli.hpp"
 #include "report/session.hpp"
 #include "sim/parse.hpp"
+#include "sim/shard.hpp"
 #include "tfloop/case.hpp"
 #include "tfloop/options.hpp"
 
@@ -30,11 +31,15 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace tfgen::rt;
 
+// The sensitivity report's command line; merged: `tfsim merge` of its shards.
+int tfsim_main(int argc, char** argv, const ShardSet* merged);
+
 namespace {
 
 struct Args : SimRequest {
   std::string report;           // --report sensitivity
   ReportRequest rr;
+  std::string shard;            // --shard I/N (docs/scale-out.md)
   std::set<std::string> given;  // the options on the command line
   bool has(const std::string& option) const { return given.count(option) > 0; }
 };
@@ -49,6 +54,7 @@ void check_needs(const Args& a) {
   const bool report = a.has("--report"), rk4 = a.integrator == "rk4";
   needs("--eps", report, "--report sensitivity");
   needs("--sensitivity-input", report, "--report sensitivity");
+  needs("--shard", report, "--report sensitivity (the sweep over gains and plants that is sharded)");
   needs("--rtol", !rk4, "an adaptive --integrator (RK4 takes fixed steps of --dt)");
   needs("--atol", !rk4, "an adaptive --integrator (RK4 takes fixed steps of --dt)");
   needs("--seed", a.perturb.find(":random") != std::string::npos, "--perturb VAR=EPS:random (it seeds that noise)");
@@ -137,7 +143,20 @@ std::optional<LoadResult> load(const Args& a, const Setup& su, const CompileOpti
   }
 }
 
-int run(const Args& a) {
+// A run's directory, OUT/REL, from the shard that ran it (merge); REL empty:
+// the files at the top of the shard's directory but its shard.json.
+void copy_run(const fs::path& shard, const fs::path& out, const fs::path& rel) {
+  if (!rel.empty()) {
+    fs::create_directories((out / rel).parent_path());
+    fs::copy(shard / rel, out / rel, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    return;
+  }
+  for (const auto& e : fs::directory_iterator(shard))
+    if (e.is_regular_file() && e.path().filename() != "shard.json")
+      fs::copy_file(e.path(), out / e.path().filename(), fs::copy_options::overwrite_existing);
+}
+
+int run(const Args& a, const SweepCommand& sweep, const SweepPlan& plan) {
   check_values(a);
   check_needs(a);
   Generation gen;
@@ -152,25 +171,72 @@ int run(const Args& a) {
   if (!loaded) return 1;
   std::unique_ptr<SensitivitySession> session;
   if (report) session = std::make_unique<SensitivitySession>(a, a.rr, su, report_spec(su.src, gen.spec), *loaded, co);
-  // One run per (plant, κ): OUT/[plant_P/][kappa_K/] (a level only when it has several entries).
+  // One run per (plant, κ): OUT/[plant_P/][kappa_K/] (a level only when it
+  // has several entries). Item p * (number of gains) + g of a sharded sweep.
   int status = 0;
-  json runs = json::array();
+  json runs = json::array(), items = json::array();
+  long long item = 0;
   for (std::size_t p = 0; p < su.plants.size(); ++p)
     for (const auto& [kappa, g] : su.gains) {
       fs::path rel;
       if (su.plants.size() > 1) rel /= fmt::format("plant_{}", p + 1);
       if (su.gains.size() > 1) rel /= fmt::format("kappa_{}", *kappa);
       const fs::path dir = rel.empty() ? fs::path(a.out) : fs::path(a.out) / rel;
+      const long long k = item++;
+      if (plan.merged) {  // the run's files and its part of the report, from its shard
+        const MergedItem& m = plan.merged->at(k);
+        copy_run(m.dir, a.out, rel);
+        status = std::max(status, m.result["exit_status"].get<int>());
+        runs.push_back(m.result["run"]);
+        continue;
+      }
+      if (!plan.runs(k)) continue;
       CaseResult c = run_case(a, su, *loaded, su.plants[p], g, kappa, dir, session ? session->hooks() : HookFactory{});
       status = std::max(status, c.exit_status);
       if (!session) continue;
       if (!a.quiet) SensitivitySession::print_run(c.hook);
       c.hook["dir"] = rel.empty() ? "." : rel.string();
       if (su.plants.size() > 1) c.hook["plant_dir"] = fmt::format("plant_{}", p + 1);
+      if (plan.shard.given) items.push_back({{"index", k}, {"result", {{"run", c.hook}, {"exit_status", c.exit_status}}}});
       runs.push_back(std::move(c.hook));
     }
+  if (plan.shard.given) {
+    write_shard(a.out, sweep, plan.shard, items);
+    if (!a.quiet)
+      std::printf("shard %d/%d: %zu runs, wrote %s/shard.json\n", plan.shard.index, plan.shard.count, items.size(),
+                  a.out.c_str());
+    return status;
+  }
   if (session) session->write(std::move(runs));
   return status;
+}
+
+// `tfsim merge --out DIR SHARD_DIR...` (docs/scale-out.md): the shards'
+// command, with merge's --out, writes the report from the shards' items.
+int merge_main(int argc, char** argv) {
+  CLI::App app{"tfsim merge: combine the shards of one sweep into the report the unsharded command writes "
+               "(docs/scale-out.md)",
+               "tfsim merge"};
+  std::string out;
+  std::vector<std::string> dirs;
+  app.add_option("--out", out, "output directory: the --out the unsharded command would have had")->required();
+  app.add_option("shards", dirs, "the --out directories of the N --shard runs")->required();
+  if (const int rc = parse_command_line(app, argc, argv, "tfsim merge"); rc >= 0) return rc;
+  ShardSet set;
+  try {
+    set = load_shards(dirs);
+  } catch (const BadInput& e) {
+    std::fprintf(stderr, "tfsim: error: %s\n", e.what());
+    return 2;
+  }
+  std::vector<std::string> args = set.cmd.with_out(out);
+  std::vector<char*> av;
+  for (std::string& s : args) av.push_back(s.data());
+  av.push_back(nullptr);
+  const int ac = static_cast<int>(args.size());
+  if (set.cmd.kind == "building") return building_main(ac, av.data(), &set);
+  if (set.cmd.kind == "basin") return state_main(ac, av.data(), &set);
+  return tfsim_main(ac, av.data(), &set);
 }
 
 }  // namespace
@@ -180,6 +246,12 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "building") return tfgen::rt::building_main(argc - 1, argv + 1);
   // `tfsim state FILE ...`: the Part II closed loops (docs/convex.md).
   if (argc > 1 && std::string(argv[1]) == "state") return tfgen::rt::state_main(argc - 1, argv + 1);
+  // `tfsim merge --out DIR SHARD_DIR...`: the shards of a sweep (docs/scale-out.md).
+  if (argc > 1 && std::string(argv[1]) == "merge") return merge_main(argc - 1, argv + 1);
+  return tfsim_main(argc, argv, nullptr);
+}
+
+int tfsim_main(int argc, char** argv, const ShardSet* merged) {
   CLI::App app{"tfsim: simulate a tuning-functions adaptive controller in closed loop (docs/runtime.md).\n"
                "`tfsim building --help`: the base-isolated building of Chapter 4 (docs/building.md).\n"
                "`tfsim state --help`: the closed loops of Part II, convex synthesis (docs/convex.md).",
@@ -229,6 +301,8 @@ int main(int argc, char** argv) {
   app.add_option("--report", a.report, "sensitivity: also write the Chapter 5 sensitivity report (docs/sensitivity.md)");
   app.add_option("--eps", a.rr.eps, "report: the perturbation epsilon of Dx (default 1e-7)");
   app.add_option("--sensitivity-input", a.rr.input, "report: the input x of the symbolic analysis (default eta[1])");
+  app.add_option("--shard", a.shard, "report: I/N, run the I-th of N slices of the runs into OUT/shard.json; then "
+                                     "`tfsim merge` (docs/scale-out.md)");
   app.add_option("--out", a.out, "output directory")->required();
   app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR, $XDG_CACHE_HOME/tfgen or ~/.cache/tfgen)");
   app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
@@ -238,7 +312,10 @@ int main(int argc, char** argv) {
     if (o->count() > 0) a.given.insert(o->get_name());
   a.rr.command = command_line("tfsim", argc, argv);
   try {
-    return run(a);
+    SweepPlan plan;
+    plan.merged = merged;
+    if (a.has("--shard")) plan.shard = parse_shard(a.shard);
+    return run(a, sweep_command("sensitivity", argc, argv), plan);
   } catch (const BadInput& e) {
     std::fprintf(stderr, "tfsim: error: %s\n", e.what());
     return 2;

@@ -30,7 +30,6 @@ nlohmann::json NuAnalysis::to_json() const {
   j["leading_text"] = leading_text;
   j["detail"] = detail;
   j["degrees"] = degrees;
-  j["seconds"] = seconds;
   j["code"] = code_available ? nlohmann::json{{"header", header}, {"shared_object", code.so_path}}
                              : nlohmann::json{{"reason", code_reason}};
   return j;

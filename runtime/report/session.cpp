@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 namespace tfgen::rt {
 
@@ -135,8 +136,14 @@ void SensitivitySession::write(json runs) const {
   r["fp_stride"] = setup_.fp_stride;
   r["fp_digits"] = exact_->digits();
   r["sensitivity"] = nu_.to_json();
-  r["runs"] = std::move(runs);
+  // The runs as a shard file holds them (NaN as null), so that `tfsim merge`
+  // writes the same bytes (docs/scale-out.md).
+  r["runs"] = json::parse(runs.dump());
   write_report(req_.out, std::move(r), !req_.no_plots);
+  // What differs between two runs of one command is not in report.json.
+  const fs::path timing = fs::path(req_.out) / "timing.json";
+  std::ofstream(timing.string() + ".tmp") << json{{"sensitivity_analysis_seconds", nu_.seconds}}.dump(2) << "\n";
+  fs::rename(timing.string() + ".tmp", timing);
   if (!req_.quiet) std::printf("report: %s/report.md, report.json\n", req_.out.c_str());
 }
 
