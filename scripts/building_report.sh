@@ -91,8 +91,8 @@ u_limit=$(awk -F, 'NR > 1 { v = (1.185e7 + 0.5 * 61224.49) * $2 + 1.067e6 * $3; 
 # How much less ground motion the thesis's record has, if its 0.99 is that limit.
 less=$(awk -v a="$u_limit" 'BEGIN { printf "%.0f", 100 * (1 - 0.99 / a) }')
 pgd=$(q taft '.record.pgd')
-sweep_s=$(q taft '.timing.sweep_seconds')
-threads=$(q taft '.setup.threads')
+sweep_s=$(jq -r '.sweep_seconds' "$out/taft/timing.json")
+threads=$(jq -r '.threads' "$out/taft/timing.json")
 mt=$(q taft '.setup.M_theta')
 
 pole_table() {
@@ -172,8 +172,10 @@ the figures. Without \`--record\` it runs the built-in synthetic record.
   \`"structure"\`, \`"drift"\` (in the run's coordinates, metres) and
   \`"u_over_m1"\` (m/s², 0 when uncontrolled); also the velocities, both
   coordinates' y1, y2, x1, x2, \`"mu_inf"\`/\`"mu_rms"\`, the substeps, steps,
-  retries, ‖θ̂‖ and ρ̂ ranges, the CSV name; \`"record"\`, \`"setup"\`,
-  \`"timing"\` and \`"monte_carlo"\` (per case: failures and the spreads).
+  retries, ‖θ̂‖ and ρ̂ ranges, the CSV name; \`"record"\`, \`"setup"\`
+  and \`"monte_carlo"\` (per case: failures and the spreads). Nothing that
+  depends on the clock: the wall times and the thread count are in
+  **timing.json**, so the same command gives the same bytes.
 - **cases/*.csv** (at the record's samples): t, d, d_dot, d_ddot, y1, y2, x1,
   x2, vy1, vy2, vx1, vx2, drift, z_bw (Bouc–Wen z), Phi (N), u_over_m1, z1, z2
   (the controller's error variables), theta_hat[1..7], rho_hat.
@@ -351,8 +353,9 @@ tables and figures \`--coords both\` adds), \`--gains\`, \`--out\`, \`--monte-ca
 \`--d-rule equal|harmonic\`, \`--gamma\`, \`--Gamma\`, \`--sigma-s\`, \`--u-unit\`,
 \`--m-theta\`, \`--m-rho\`, \`--substeps\`, \`--h-lambda\`, \`--threads\`,
 \`--header\` (with \`--cache\`, \`--cxx\`), \`--no-plots\`, \`--no-csv\`,
-\`--quiet\`. An option that has no effect in the given combination is an
-error naming the option it needs: \`--seed\`, \`--spread\` and \`--interval\`
+\`--quiet\`, \`--shard I/N\` (the draws d with d mod N = I − 1 into \`OUT/shard.json\`,
+merged by \`tfsim merge\`: [scale-out.md](scale-out.md)). An option that has no effect in the given combination is an
+error naming the option it needs: \`--seed\`, \`--spread\`, \`--interval\` and \`--shard\`
 need \`--monte-carlo\`, \`--cache\` and \`--cxx\` need \`--header\`,
 \`--synthetic-seed\` needs the synthetic record (no \`--record\`) and
 \`--h-lambda\` the automatic substeps (no \`--substeps M\` > 0);

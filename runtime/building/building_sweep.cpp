@@ -285,33 +285,60 @@ double box_m_theta(const BuildingIntervals& b, const BuildingParams& base, doubl
 
 double box_m_rho(const BuildingIntervals& b, double U) { return b.m1.hi / U; }
 
-MonteCarlo run_monte_carlo(const BuildingController& ctl, const GroundMotion& gm, const SweepOptions& o,
-                           const BuildingIntervals& box, int draws, std::uint64_t seed) {
-  MonteCarlo mc;
-  mc.draws = draws;
-  mc.seed = seed;
-  mc.box = box;
+std::vector<BuildingParams> monte_carlo_plants(const BuildingIntervals& box, const BuildingParams& base, int draws,
+                                               std::uint64_t seed) {
+  std::vector<BuildingParams> plants;
   std::mt19937_64 rng(seed);
-  for (int d = 0; d < draws; ++d) mc.plants.push_back(box.draw(rng, o.base.plant));
+  for (int d = 0; d < draws; ++d) plants.push_back(box.draw(rng, base));
+  return plants;
+}
+
+std::vector<std::vector<SweepCase>> run_draws(const BuildingController& ctl, const GroundMotion& gm, const SweepOptions& o,
+                                              const std::vector<BuildingParams>& plants, const std::vector<int>& which) {
   const std::vector<Job> jobs = jobs_of(o);
-  const int nj = static_cast<int>(jobs.size());
-  std::vector<SweepCase> all(static_cast<std::size_t>(draws) * nj);
+  const int nj = static_cast<int>(jobs.size()), nd = static_cast<int>(which.size());
+  std::vector<SweepCase> all(static_cast<std::size_t>(nd) * nj);
   auto opts = [&](int i) {
     SweepOptions od = o;
-    od.base.plant = mc.plants[i / nj];
+    od.base.plant = plants[static_cast<std::size_t>(which[static_cast<std::size_t>(i / nj)])];
     return od;
   };
   const std::vector<int> order =
-      longest_first(draws * nj, [&](int i) { return building_stiffness(options_of(opts(i), jobs[i % nj])); });
-  parallel_for(draws * nj, o.threads, [&](int i) { all[i] = run_case(ctl, gm, opts(i), jobs[i % nj], false); }, &order,
+      longest_first(nd * nj, [&](int i) { return building_stiffness(options_of(opts(i), jobs[i % nj])); });
+  parallel_for(nd * nj, o.threads, [&](int i) { all[i] = run_case(ctl, gm, opts(i), jobs[i % nj], false); }, &order,
                o.progress);
+  std::vector<std::vector<SweepCase>> per_draw(which.size());
+  for (int d = 0; d < nd; ++d)
+    per_draw[d].assign(all.begin() + static_cast<std::ptrdiff_t>(d) * nj, all.begin() + static_cast<std::ptrdiff_t>(d + 1) * nj);
+  return per_draw;
+}
+
+MonteCarlo run_monte_carlo(const BuildingController& ctl, const GroundMotion& gm, const SweepOptions& o,
+                           const BuildingIntervals& box, int draws, std::uint64_t seed) {
+  std::vector<BuildingParams> plants = monte_carlo_plants(box, o.base.plant, draws, seed);
+  std::vector<int> every(static_cast<std::size_t>(draws));
+  for (int d = 0; d < draws; ++d) every[static_cast<std::size_t>(d)] = d;
+  const auto per_draw = run_draws(ctl, gm, o, plants, every);
+  return monte_carlo_of(o, box, seed, std::move(plants), per_draw);
+}
+
+MonteCarlo monte_carlo_of(const SweepOptions& o, const BuildingIntervals& box, std::uint64_t seed,
+                          std::vector<BuildingParams> plants, const std::vector<std::vector<SweepCase>>& per_draw) {
+  MonteCarlo mc;
+  mc.draws = static_cast<int>(plants.size());
+  mc.seed = seed;
+  mc.box = box;
+  mc.plants = std::move(plants);
+  const int draws = mc.draws;
+  const std::vector<Job> jobs = jobs_of(o);
+  const int nj = static_cast<int>(jobs.size());
   for (int j = 0; j < nj; ++j) {
     MonteCarloCase mcc;
     mcc.coords = jobs[j].coords;
     mcc.gain = jobs[j].gain;
     std::vector<double> v[4][4];  // [peak, rms, mu_inf, mu_rms][base, structure, drift, u]
     for (int d = 0; d < draws; ++d) {
-      const SweepCase& c = all[static_cast<std::size_t>(d) * nj + j];
+      const SweepCase& c = per_draw[static_cast<std::size_t>(d)][static_cast<std::size_t>(j)];
       if (!c.run.ok) {
         ++mcc.failures;
         continue;
@@ -326,7 +353,7 @@ MonteCarlo run_monte_carlo(const BuildingController& ctl, const GroundMotion& gm
       // The same draw's uncontrolled case: the first job with these coords.
       int ju = 0;
       while (!(jobs[ju].coords == jobs[j].coords && jobs[ju].gain == 0)) ++ju;
-      const SweepCase& u = all[static_cast<std::size_t>(d) * nj + ju];
+      const SweepCase& u = per_draw[static_cast<std::size_t>(d)][static_cast<std::size_t>(ju)];
       if (c.controlled() && u.run.ok) {
         const MuIndex mi = mu(c.run.peak, u.run.peak), mr = mu(c.run.rms, u.run.rms);
         v[2][0].push_back(mi.base);
@@ -408,8 +435,7 @@ json setup_json(const SweepReport& R) {
             {"bouc_wen_n", b.plant.iso.n},
             {"substeps", b.substeps},
             {"h_lambda", b.h_lambda},
-            {"min_substeps", b.min_substeps},
-            {"threads", R.info.threads}};
+            {"min_substeps", b.min_substeps}};
   const Eigen::VectorXd th = building_theta_scaled(b.nominal, ac ? ac->u_unit : b.nominal.m1);
   s["theta_hat0"] = std::vector<double>(th.data(), th.data() + th.size());
   s["rho_hat0"] = 1 / th(0);
@@ -477,7 +503,6 @@ json report_json(const SweepReport& R) {
   j["setup"] = setup_json(R);
   j["cases"] = cases_json(R);
   if (R.mc) j["monte_carlo"] = monte_carlo_json(*R.mc);
-  j["timing"] = {{"sweep_seconds", R.info.seconds_sweep}, {"monte_carlo_seconds", R.info.seconds_monte_carlo}};
   return j;
 }
 
@@ -663,8 +688,7 @@ std::string setting_md(const SweepReport& R) {
   md += fmt::format("| integration | RK4, h = dt / substeps, substeps {} |\n",
                     b.substeps > 0 ? fmt::format("{}", b.substeps)
                                    : fmt::format("automatic (h · λ_fast ≤ {:g}, at least {})", b.h_lambda, b.min_substeps));
-  md += fmt::format("| wall time | sweep {:.2f} s{}, {} thread(s) |\n\n", R.info.seconds_sweep,
-                    R.mc ? fmt::format(", Monte Carlo {:.2f} s", R.info.seconds_monte_carlo) : "", R.info.threads);
+  md += "\n";  // the wall time: timing.json
   for (const auto& c : R.cases)
     if (!c.run.ok)
       md += fmt::format("**Run failed**: {} coordinates, {}: {}\n\n", coords_name(c.coords), gain_label(c.gain),
@@ -864,6 +888,11 @@ std::string write_sweep_report(const std::string& dir_s, const GroundMotion& gm,
   R.pga = peak_of(gm.acc), R.pgv = peak_of(gm.vel), R.pgd = peak_of(gm.disp);
   R.csv = write_case_csvs(R.dir, cases);
   std::ofstream(R.dir / "report.json") << report_json(R).dump(2) << "\n";
+  std::ofstream(R.dir / "timing.json") << json{{"sweep_seconds", info.seconds_sweep},
+                                               {"monte_carlo_seconds", info.seconds_monte_carlo},
+                                               {"threads", info.threads}}
+                                              .dump(2)
+                                       << "\n";
   write_figure_data(R);
   const std::vector<std::string> pngs = write_figures_gp(R);
   const std::string plot_msg = no_plots ? "" : run_gnuplot((R.dir / "figures.gp").string());

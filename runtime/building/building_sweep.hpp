@@ -81,18 +81,33 @@ double box_m_rho(const BuildingIntervals& box, double u_unit);
 MonteCarlo run_monte_carlo(const BuildingController& ctl, const GroundMotion& gm, const SweepOptions& opt,
                            const BuildingIntervals& box, int draws, std::uint64_t seed);
 
+// run_monte_carlo in its parts, for sharded sweeps (docs/scale-out.md): the
+// plants of the draws (draw d depends on (seed, d) only); the cases of the
+// draws in `which` (run_sweep's case order, no histories), in parallel;
+// the Monte Carlo from every draw's cases (per_draw[d]).
+std::vector<BuildingParams> monte_carlo_plants(const BuildingIntervals& box, const BuildingParams& base, int draws,
+                                               std::uint64_t seed);
+std::vector<std::vector<SweepCase>> run_draws(const BuildingController& ctl, const GroundMotion& gm,
+                                              const SweepOptions& opt, const std::vector<BuildingParams>& plants,
+                                              const std::vector<int>& which);
+MonteCarlo monte_carlo_of(const SweepOptions& opt, const BuildingIntervals& box, std::uint64_t seed,
+                          std::vector<BuildingParams> plants, const std::vector<std::vector<SweepCase>>& per_draw);
+
 // What the outputs say about the run (report.md's setup section, JSON).
 struct SweepReportInfo {
   std::string command;      // the command line
   std::string record_path;  // empty: synthetic
   std::string controller;   // where the law came from
-  double seconds_sweep = 0, seconds_monte_carlo = 0;
-  int threads = 1;
+  double seconds_sweep = 0, seconds_monte_carlo = 0;  // timing.json only
+  int threads = 1;                                    // timing.json only
 };
 
 // Writes DIR/report.md, DIR/report.json, DIR/cases/<coords>_<gain>.csv
 // (when the runs kept their histories) and DIR/figures.gp; then, unless
 // no_plots, runs gnuplot for the PNGs. Returns "" or why the plots failed.
+// The wall times and the thread count go to DIR/timing.json alone: the
+// report is the same bytes for the same command (and for a merge of its
+// shards, docs/scale-out.md).
 std::string write_sweep_report(const std::string& dir, const GroundMotion& gm, const SweepOptions& opt,
                                const std::vector<SweepCase>& cases, const MonteCarlo* mc,
                                const SweepReportInfo& info, bool no_plots);

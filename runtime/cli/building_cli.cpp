@@ -12,7 +12,7 @@
 #include "sim/manifest.hpp"
 #include "sim/parse.hpp"
 #include "sim/progress.hpp"
-
+#include "sim/shard.hpp"
 
 #include <fmt/format.h>
 
@@ -34,6 +34,7 @@ namespace tfgen::rt {
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 struct Usage : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -87,6 +88,8 @@ DIR/report.json, DIR/cases/*.csv and PNG figures (docs/building.md).
   --cache DIR, --cxx CXX for --header: compile cache and compiler
   --no-plots             skip gnuplot
   --no-csv               no per-case time histories
+  --shard I/N            with --monte-carlo: run only the draws d with d mod N = I - 1 into DIR/shard.json
+                         (no report); `tfsim merge` writes the report (docs/scale-out.md)
   --quiet                print nothing on success
   --help                 this text
 )";
@@ -137,6 +140,7 @@ struct Args {
   double u_unit = 0, m_theta = 0, m_rho = 0, h_lambda = 2;
   bool no_plots = false, no_csv = false, quiet = false, help = false;
   std::size_t intervals = 0;  // parameters --interval sets (of 8)
+  Shard shard;                // --shard I/N: the Monte Carlo's draws d with d mod N = I - 1
 };
 
 // --interval m1=LO:HI,alpha=LO:HI,...: the intervals of Section 4.4.2 by
@@ -207,7 +211,7 @@ Args parse(int argc, char** argv) {
     static const char* with_value[] = {"--record", "--synthetic-seed", "--coords", "--gains", "--out", "--monte-carlo",
                                        "--seed", "--spread", "--n-exp", "--filter-pole", "--k", "--d-rule", "--gamma",
                                        "--Gamma", "--sigma-s", "--u-unit", "--m-theta", "--m-rho", "--substeps",
-                                       "--h-lambda", "--threads", "--header", "--cache", "--cxx", "--interval"};
+                                       "--h-lambda", "--threads", "--header", "--cache", "--cxx", "--interval", "--shard"};
     bool known = false;
     for (const char* w : with_value) known = known || opt == w;
     if (!known) throw Usage("unknown option " + opt + " (see --help)");
@@ -266,6 +270,11 @@ Args parse(int argc, char** argv) {
   get("--m-theta", a.m_theta, pos);
   get("--m-rho", a.m_rho, pos);
   get("--h-lambda", a.h_lambda, pos);
+  if (seen.count("--shard")) try {
+      a.shard = parse_shard(seen["--shard"]);
+    } catch (const BadInput& e) {
+      throw Usage(e.what());
+    }
   if (!a.interval.empty()) {
     BuildingIntervals syntax_only;  // the nominal box needs the plant: run() sets the real one
     a.intervals = set_intervals(syntax_only, a.interval);
@@ -279,6 +288,8 @@ Args parse(int argc, char** argv) {
 void check_combination(const Args& a, const std::map<std::string, std::string>& seen) {
   const auto given = [&](const char* o) { return seen.count(o) > 0; };
   if (given("--k") && given("--filter-pole")) throw Usage("give --k or --filter-pole, not both");
+  if (a.monte_carlo == 0 && given("--shard"))
+    throw Usage("--shard needs --monte-carlo N (the draws are the sweep that is sharded)");
   if (a.monte_carlo == 0 && given("--seed")) throw Usage("--seed is the seed of --monte-carlo draws; give --monte-carlo N");
   for (const char* o : {"--spread", "--interval"})
     if (a.monte_carlo == 0 && given(o))
@@ -291,21 +302,86 @@ void check_combination(const Args& a, const std::map<std::string, std::string>& 
   if (a.header.empty() && (given("--cache") || given("--cxx"))) throw Usage("--cache and --cxx are for --header");
 }
 
+// A draw's cases in a shard file (sim/shard.hpp): what the Monte Carlo
+// reads of them, exactly (JSON doubles round-trip; NaN as null).
+json norms_array(const BuildingNorms& n) {
+  json v = json::array();
+  for (double x : {n.base, n.structure, n.drift, n.u_over_m1, n.base_vel, n.structure_vel, n.y1, n.y2, n.x1, n.x2,
+                   n.vy1, n.vy2, n.vx1, n.vx2})
+    v.push_back(num_or_null(x));
+  return v;
+}
+
+BuildingNorms norms_of(const json& v) {
+  BuildingNorms n;
+  double* f[] = {&n.base, &n.structure, &n.drift, &n.u_over_m1, &n.base_vel, &n.structure_vel, &n.y1, &n.y2,
+                 &n.x1,   &n.x2,        &n.vy1,   &n.vy2,       &n.vx1,      &n.vx2};
+  for (std::size_t i = 0; i < 14; ++i) *f[i] = num_or_nan(v.at(i));
+  return n;
+}
+
+json draw_json(const std::vector<SweepCase>& cases) {
+  json v = json::array();
+  for (const SweepCase& c : cases)
+    v.push_back({{"coords", coords_name(c.coords)}, {"gain", c.gain}, {"ok", c.run.ok},
+                 {"peak", norms_array(c.run.peak)}, {"rms", norms_array(c.run.rms)}});
+  return v;
+}
+
+std::vector<SweepCase> draw_of(const json& v) {
+  std::vector<SweepCase> cases;
+  for (const json& e : v) {
+    SweepCase c;
+    c.coords = e["coords"] == "relative" ? Coords::relative : Coords::absolute;
+    c.gain = e["gain"];
+    c.run.ok = e["ok"];
+    c.run.peak = norms_of(e["peak"]), c.run.rms = norms_of(e["rms"]);
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
+// The Monte Carlo over the draws the plan runs (all, a shard's: into
+// items) or from the shards (merge).
+std::optional<MonteCarlo> monte_carlo(const Args& a, const BuildingController& bc, const GroundMotion& gm,
+                                      const SweepOptions& om, const BuildingIntervals& box, const SweepPlan& plan,
+                                      json& items) {
+  std::vector<BuildingParams> plants = monte_carlo_plants(box, om.base.plant, a.monte_carlo, a.seed);
+  std::vector<int> which;
+  for (int d = 0; d < a.monte_carlo; ++d)
+    if (plan.runs(d)) which.push_back(d);
+  std::vector<std::vector<SweepCase>> ran;
+  if (!which.empty()) ran = run_draws(bc, gm, om, plants, which);
+  if (plan.shard.given) {
+    for (std::size_t i = 0; i < which.size(); ++i) items.push_back({{"index", which[i]}, {"result", draw_json(ran[i])}});
+    return std::nullopt;
+  }
+  std::vector<std::vector<SweepCase>> per_draw(static_cast<std::size_t>(a.monte_carlo));
+  for (std::size_t i = 0; i < which.size(); ++i) per_draw[static_cast<std::size_t>(which[i])] = std::move(ran[i]);
+  if (plan.merged)
+    for (int d = 0; d < a.monte_carlo; ++d) per_draw[static_cast<std::size_t>(d)] = draw_of(plan.merged->at(d).result);
+  return monte_carlo_of(om, box, a.seed, std::move(plants), per_draw);
+}
+
 // The nominal sweep and the Monte Carlo, timed, with a progress line on a
-// terminal while they run.
+// terminal while they run. A shard runs its draws only; a merge runs the
+// nominal sweep (its time histories make the CSVs and figures) and takes
+// the draws from the shards (docs/scale-out.md).
 std::vector<SweepCase> run_sweeps(const Args& a, const std::string& prog, const BuildingController& bc,
                                   const GroundMotion& gm, SweepOptions so, const BuildingIntervals& box, double U,
-                                  std::optional<MonteCarlo>& mc, SweepReportInfo& info) {
+                                  std::optional<MonteCarlo>& mc, SweepReportInfo& info, const SweepPlan& plan,
+                                  json& items) {
   Progress progress(!a.quiet && progress_terminal(), prog, 0);
   so.progress = [&progress](int done, int total) { progress.items(done, total, "cases"); };
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<SweepCase> cases = run_sweep(bc, gm, so);
+  std::vector<SweepCase> cases;
+  if (!plan.shard.given) cases = run_sweep(bc, gm, so);
   const auto t1 = std::chrono::steady_clock::now();
   if (a.monte_carlo > 0) {
     SweepOptions om = so;
     om.base.keep_history = false;
     if (a.m_theta <= 0) om.base.M_theta = box_m_theta(box, om.base.nominal, U);
-    mc = run_monte_carlo(bc, gm, om, box, a.monte_carlo, a.seed);
+    mc = monte_carlo(a, bc, gm, om, box, plan, items);
   }
   const auto t2 = std::chrono::steady_clock::now();
   info.seconds_sweep = std::chrono::duration<double>(t1 - t0).count();
@@ -313,7 +389,8 @@ std::vector<SweepCase> run_sweeps(const Args& a, const std::string& prog, const 
   return cases;
 }
 
-int run(const Args& a, const std::string& prog, const std::string& command) {
+int run(const Args& a, const std::string& prog, const std::string& command, const SweepCommand& sweep,
+        const SweepPlan& plan) {
   if (a.out.empty()) throw Usage("--out DIR is required");
   SweepOptions so;
   if (a.coords == "both") so.coords = {Coords::relative, Coords::absolute};
@@ -391,7 +468,15 @@ int run(const Args& a, const std::string& prog, const std::string& command) {
   info.controller = source;
   info.threads = so.threads;
   std::optional<MonteCarlo> mc;
-  const std::vector<SweepCase> cases = run_sweeps(a, prog, bc, gm, so, box, U, mc, info);
+  json items = json::array();
+  const std::vector<SweepCase> cases = run_sweeps(a, prog, bc, gm, so, box, U, mc, info, plan, items);
+  if (plan.shard.given) {
+    write_shard(a.out, sweep, plan.shard, items);
+    if (!a.quiet)
+      std::printf("%s: shard %d/%d: %zu draws in %.2f s, wrote %s/shard.json\n", prog.c_str(), plan.shard.index,
+                  plan.shard.count, items.size(), info.seconds_monte_carlo, a.out.c_str());
+    return 0;
+  }
   const std::string plot_msg = write_sweep_report(a.out, gm, so, cases, mc ? &*mc : nullptr, info, a.no_plots);
   if (!plot_msg.empty()) std::fprintf(stderr, "%s: warning: %s\n", prog.c_str(), plot_msg.c_str());
 
@@ -421,7 +506,7 @@ int run(const Args& a, const std::string& prog, const std::string& command) {
 
 }  // namespace
 
-int building_main(int argc, char** argv) {
+int building_main(int argc, char** argv, const ShardSet* merged) {
   const std::string prog = prog_name(argc > 0 ? argv[0] : nullptr);
   Args a;
   try {
@@ -435,7 +520,10 @@ int building_main(int argc, char** argv) {
     return 0;
   }
   try {
-    return run(a, prog, command_line(prog, argc, argv));
+    SweepPlan plan;
+    plan.shard = a.shard;
+    plan.merged = merged;
+    return run(a, prog, command_line(prog, argc, argv), sweep_command("building", argc, argv), plan);
   } catch (const Usage& e) {
     std::fprintf(stderr, "%s: error: %s\n", prog.c_str(), e.what());
     return 2;

@@ -7,8 +7,11 @@
 // diverged or a tool failed, 2 bad input.
 #pragma once
 
+#include "sim/shard.hpp"
+
 namespace tfgen::rt {
 
-int building_main(int argc, char** argv);
+// merged: `tfsim merge` of --monte-carlo shards (docs/scale-out.md).
+int building_main(int argc, char** argv, const ShardSet* merged = nullptr);
 
 }  // namespace tfgen::rt
