@@ -250,6 +250,11 @@ add_test(NAME convex_add_controller COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_a
 # the basin Monte Carlo (deterministic on 1 and 2 threads), u and G of a run
 # against SymPy, bad input.
 add_test(NAME state COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/state.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
+# Sharded sweeps (issue 16 part 2, docs/scale-out.md): the three sweeps
+# unsharded and as 4 shards through GNU parallel, merged: the same bytes;
+# missing, duplicated and foreign shards, bad --shard values: exit 2.
+add_test(NAME shard COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shard.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(shard PROPERTIES TIMEOUT 600)
 # docs/convex-loops.md is what scripts/state_report.sh writes (figures: written).
 add_test(NAME docs_state_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/state_report.sh
