@@ -254,7 +254,8 @@ int main(int argc, char** argv) {
 int tfsim_main(int argc, char** argv, const ShardSet* merged) {
   CLI::App app{"tfsim: simulate a tuning-functions adaptive controller in closed loop (docs/runtime.md).\n"
                "`tfsim building --help`: the base-isolated building of Chapter 4 (docs/building.md).\n"
-               "`tfsim state --help`: the closed loops of Part II, convex synthesis (docs/convex.md).",
+               "`tfsim state --help`: the closed loops of Part II, convex synthesis (docs/convex.md).\n"
+               "`tfsim merge --help`: the shards of a sweep (--shard I/N) into its report (docs/scale-out.md).",
                "tfsim"};
   Args a;
   app.add_option("--n", a.n, "plant order n (generates the controller)");
