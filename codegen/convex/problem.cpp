@@ -2,6 +2,7 @@
 #include "convex/problem.hpp"
 
 #include "convex/ldl.hpp"
+#include "emit/names.hpp"
 #include "emit/numbers.hpp"
 
 #include <fmt/format.h>
@@ -23,32 +24,10 @@ void check_keys(const ordered_json& j, const std::string& where, const std::set<
     if (!allowed.count(k)) throw InputError((where.empty() ? "" : where + ".") + k + ": unknown key");
 }
 
-bool is_identifier(const std::string& s) {
-  static const std::set<std::string> taken = {"sin", "cos", "tan", "exp", "log", "sqrt", "pow", "abs",
-                                              "Pi", "Euler", "Catalan", "I", "asin", "acos", "atan",
-                                              "sinh", "cosh", "tanh", "in", "par", "out", "eval"};
-  if (s.empty() || taken.count(s) || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_'))
-    return false;
-  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
-}
-
 std::string text_of(const ordered_json& v, const std::string& key) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_number()) return v.dump();
   throw InputError(key + ": must be a string or a number");
-}
-
-std::vector<std::string> names(const ordered_json& j, const std::string& key) {
-  if (!j.contains(key)) throw InputError(key + ": missing");
-  const auto& a = j.at(key);
-  if (!a.is_array() || a.empty()) throw InputError(key + ": must be a non-empty list of names");
-  std::vector<std::string> out;
-  for (const auto& v : a) {
-    if (!v.is_string() || !is_identifier(v.get<std::string>()))
-      throw InputError(key + ": " + v.dump() + " is not a C identifier (or is reserved)");
-    out.push_back(v.get<std::string>());
-  }
-  return out;
 }
 
 void read_parameters(const ordered_json& j, Problem& pr) {
@@ -57,7 +36,7 @@ void read_parameters(const ordered_json& j, Problem& pr) {
   if (!ps.is_object()) throw InputError("parameters: must be an object {\"p\": [lo, hi]}");
   for (const auto& [name, box] : ps.items()) {
     const std::string key = "parameters." + name;
-    if (!is_identifier(name)) throw InputError(key + ": not a C identifier (or is reserved)");
+    if (!is_symbol_name(name)) throw InputError(key + ": not a C identifier (or is reserved)");
     if (!box.is_array() || box.size() != 2) throw InputError(key + ": must be [lo, hi]");
     Parameter p{name, rational_of(text_of(box[0], key), key), rational_of(text_of(box[1], key), key)};
     if (p.lo >= p.hi) throw InputError(key + ": lo must be below hi");
@@ -177,12 +156,12 @@ Problem parse_problem(const ordered_json& j) {
   check_keys(j, "", {"name", "states", "inputs", "parameters", "f", "g", "h", "density", "lmi", "simulate"});
   Problem pr;
   pr.raw = j;
-  if (!j.contains("name") || !j.at("name").is_string() || !is_identifier(j.at("name").get<std::string>()))
+  if (!j.contains("name") || !j.at("name").is_string() || !is_symbol_name(j.at("name").get<std::string>()))
     throw InputError("name: missing or not a C identifier");
   pr.name = j.at("name").get<std::string>();
-  pr.states = names(j, "states");
+  pr.states = name_list(j, "states");
   const bool closed = !j.contains("inputs") || (j.at("inputs").is_array() && j.at("inputs").empty());
-  if (!closed) pr.inputs = names(j, "inputs");  // a closed system x' = f(x) has none (tfgen analyze)
+  if (!closed) pr.inputs = name_list(j, "inputs");  // a closed system x' = f(x) has none (tfgen analyze)
   read_parameters(j, pr);
   check_clashes(pr);
   GiNaC::symtab table;

@@ -2,6 +2,7 @@
 #include "strict/problem.hpp"
 
 #include "emit/from_ginac.hpp"
+#include "emit/names.hpp"
 #include "emit/numbers.hpp"
 
 #include <cln/rational_io.h>
@@ -22,27 +23,6 @@ std::string text(const GiNaC::ex& e) {
   std::ostringstream s;
   s << e;
   return s.str();
-}
-
-bool is_identifier(const std::string& s) {
-  static const std::set<std::string> taken = {"sin", "cos", "tan", "exp", "log", "sqrt", "pow", "abs", "tanh",
-                                              "sinh", "cosh", "asin", "acos", "atan", "Pi", "Euler", "Catalan",
-                                              "I", "in", "par", "out", "eval"};
-  if (s.empty() || taken.count(s) || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
-}
-
-std::vector<std::string> names(const ordered_json& j, const std::string& key) {
-  if (!j.contains(key)) throw InputError(key + ": missing");
-  const auto& a = j.at(key);
-  if (!a.is_array() || a.empty()) throw InputError(key + ": must be a non-empty list of names");
-  std::vector<std::string> out;
-  for (const auto& v : a) {
-    if (!v.is_string() || !is_identifier(v.get<std::string>()))
-      throw InputError(key + ": " + v.dump() + " is not a C identifier (or is reserved)");
-    out.push_back(v.get<std::string>());
-  }
-  return out;
 }
 
 // Decimal literals ("9.81", "1e-3") as exact rationals "(981/100)": GiNaC
@@ -228,8 +208,8 @@ Problem parse_problem(const ordered_json& j) {
   if (!j.contains("name") || !j.at("name").is_string() || !is_c_name(j.at("name").get<std::string>()))
     throw InputError("name: missing, or not a C identifier (or a keyword or reserved)");
   pr.name = j.at("name").get<std::string>();
-  pr.states = names(j, "states");
-  pr.theta = names(j, "theta");
+  pr.states = name_list(j, "states");
+  pr.theta = name_list(j, "theta");
   check_clashes(pr);
   check_sizes(pr);
   if (j.contains("damping") && !j.at("damping").is_boolean()) throw InputError("damping: must be true or false");
