@@ -2,14 +2,13 @@
 #include "convex/problem.hpp"
 
 #include "convex/ldl.hpp"
-#include "emit/names.hpp"
+#include "emit/problem_file.hpp"
 #include "emit/numbers.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -174,17 +173,6 @@ Problem parse_problem(const ordered_json& j) {
   return pr;
 }
 
-Problem read_problem(const std::string& path) {
-  std::ifstream is(path);
-  if (!is) throw InputError("cannot read problem file '" + path + "'");
-  ordered_json j;
-  try {
-    j = ordered_json::parse(is);
-  } catch (const std::exception& e) {
-    std::string why = e.what();
-    throw InputError("'" + path + "' is not valid JSON: " + why);
-  }
-  return parse_problem(j);
-}
+Problem read_problem(const std::string& path) { return parse_problem(read_json_file(path)); }
 
 }  // namespace tfgen::convex

@@ -2,7 +2,7 @@
 #include "strict/problem.hpp"
 
 #include "emit/from_ginac.hpp"
-#include "emit/names.hpp"
+#include "emit/problem_file.hpp"
 #include "emit/numbers.hpp"
 
 #include <cln/rational_io.h>
@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -225,19 +224,7 @@ Problem parse_problem(const ordered_json& j) {
   return pr;
 }
 
-Problem read_problem(const std::string& path) {
-  std::ifstream is(path);
-  if (!is) throw InputError("cannot read problem file '" + path + "'");
-  ordered_json j;
-  try {
-    j = ordered_json::parse(is);
-  } catch (const std::exception& e) {
-    std::string why = e.what();
-    if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
-    throw InputError("'" + path + "' is not valid JSON: " + why);
-  }
-  return parse_problem(j);
-}
+Problem read_problem(const std::string& path) { return parse_problem(read_json_file(path)); }
 
 bool is_rational(const Problem& pr) {
   GiNaC::lst xs;

@@ -1,9 +1,10 @@
-#include "emit/names.hpp"
+#include "emit/problem_file.hpp"
 
 #include "emit/numbers.hpp"
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <set>
 
 namespace tfgen {
@@ -28,6 +29,18 @@ std::vector<std::string> name_list(const nlohmann::ordered_json& j, const std::s
     out.push_back(v.get<std::string>());
   }
   return out;
+}
+
+nlohmann::ordered_json read_json_file(const std::string& path) {
+  std::ifstream is(path);
+  if (!is) throw InputError("cannot read problem file '" + path + "'");
+  try {
+    return nlohmann::ordered_json::parse(is);
+  } catch (const std::exception& e) {
+    std::string why = e.what();
+    if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
+    throw InputError("'" + path + "' is not valid JSON: " + why);
+  }
 }
 
 }  // namespace tfgen
