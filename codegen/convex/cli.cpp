@@ -127,14 +127,14 @@ int main(int argc, char** argv) {
     if (sub == "lmi") return run_lmi(argc, argv);
     if (sub == "analyze") return run_analyze(argc, argv);
     return run_sos(argc, argv);
-  } catch (const NoSolution& e) {
+  } catch (const VerdictError& e) {
     std::fflush(stdout);
-    std::fprintf(stderr, "tfgen: %s\n", e.what());
-    return 1;
+    std::fprintf(stderr, "tfgen: %s: %s\n", verdict_word(e.verdict), e.what());
+    return exit_code(e.verdict);
   } catch (const std::exception& e) {
     std::fflush(stdout);
     std::fprintf(stderr, "tfgen: error: %s\n", e.what());
-    return 2;
+    return kExitBadInput;
   }
 }
 

@@ -1,14 +1,14 @@
 // Entry point of the convex-synthesis subcommands: tfgen lmi | sos.
 #pragma once
 
-#include <stdexcept>
+#include "emit/verdict.hpp"
 
 namespace tfgen::convex {
 
-// A well-posed problem without a solution of the asked form (exit 1).
-struct NoSolution : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// The verdicts (emit/verdict.hpp): NotEstablished (exit 3), Refuted (exit 1).
+using tfgen::NotEstablished;
+using tfgen::Refuted;
+using tfgen::VerdictError;
 
 int main(int argc, char** argv);
 

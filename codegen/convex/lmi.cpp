@@ -146,7 +146,7 @@ LmiResult synthesize_lmi(const Problem& pr, const Rational& decay, double gain_b
     for (int l = 0; l < n; ++l) r.L(k, l) = r.sdp.y[v++];
   r.margin = r.sdp.y[v];
   if (!(r.margin > 1e-7))
-    throw NoSolution(fmt::format("lmi: no state feedback with decay rate {}{} exists (largest margin {:.3g}; {})",
+    throw NotEstablished(fmt::format("lmi: no state feedback with decay rate {}{} exists (largest margin {:.3g}; {})",
                                 rat_str(decay), gain_bound > 0 ? fmt::format(" and ||K|| <= {}", gain_bound) : "",
                                 r.margin, r.sizes));
   r.P = r.Q.inverse();

@@ -65,7 +65,7 @@ std::string basis_text(const Basis& B, const std::vector<std::string>& names) {
 
 void require_solved(const SosSolve& s, const char* what) {
   if (s.sol.status == 1)
-    throw NoSolution(fmt::format("no controller of this form exists (the SOS program of the {} is infeasible; {})", what,
+    throw NotEstablished(fmt::format("no controller of this form exists (the SOS program of the {} is infeasible; {})", what,
                                  size_text(s.sdp)));
   if (s.sol.status != 0 && s.sol.status != 3)
     throw std::runtime_error(fmt::format("the SDP solver stopped on the {}: {} ({})", what, status_text(s.sol.status),
