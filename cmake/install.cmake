@@ -66,4 +66,5 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/tfgenConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/tfgenConfigVersion.cmake
   ${PROJECT_SOURCE_DIR}/cmake/tfgenAddController.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/tfgenRunCertified.cmake
   DESTINATION ${TFGEN_INSTALL_CMAKEDIR})

@@ -22,9 +22,10 @@
 # The same for a convex-synthesis problem file (docs/convex.md): runs
 # `tfgen lmi|sos FILE` at build time; NAME must be the file's "name" (checked
 # here). Files: NAME.hpp (C: NAME.h), NAME.json and, for sos,
-# NAME.certificate.json; the build fails when tfgen finds no certified
-# controller. N, RHO, M, KNOWN and STEP do not apply (a static u(x) has no
-# step()); INTERFACE_TFGEN_STEP_HEADER is not set.
+# NAME.certificate.json; the build fails unless tfgen certifies the controller
+# (exit 0: an exact certificate with every hypothesis checked), and what tfgen
+# wrote is then removed. N, RHO, M, KNOWN and STEP do not apply (a static u(x)
+# has no step()); INTERFACE_TFGEN_STEP_HEADER is not set.
 #
 # tfgen_add_controller(NAME PROBLEM <file.json> KIND strict
 #                      [LANG cpp|c] [SCALAR double|float] [STEP rk4|euler]
@@ -185,11 +186,18 @@ function(_tfgen_add_convex_controller name)
   if(arg_JACOBIAN)
     set(jacobian --jacobian)
   endif()
-  # tfgen checks LANG and SCALAR itself (one line naming the option).
+  # tfgen checks LANG and SCALAR itself (one line naming the option). The build
+  # fails unless tfgen certifies the controller (tfgenRunCertified.cmake).
+  if(TARGET ${command})
+    set(command $<TARGET_FILE:${command}>)
+  endif()
+  string(JOIN "|" run ${command} ${arg_KIND} ${problem} --lang ${arg_LANG} --scalar ${arg_SCALAR} ${jacobian} --out ${dir})
+  string(JOIN "|" written ${outputs})
+  set(runner ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/tfgenRunCertified.cmake)
   add_custom_command(
     OUTPUT ${outputs}
-    COMMAND ${command} ${arg_KIND} ${problem} --lang ${arg_LANG} --scalar ${arg_SCALAR} ${jacobian} --out ${dir}
-    DEPENDS ${depends} ${problem}
+    COMMAND ${CMAKE_COMMAND} -DTFGEN_NAME=${name} "-DTFGEN_ARGS=${run}" "-DTFGEN_OUTPUTS=${written}" -P ${runner}
+    DEPENDS ${depends} ${problem} ${runner}
     COMMENT "tfgen ${arg_KIND}: synthesising ${name} (${arg_LANG}, ${arg_SCALAR})"
     VERBATIM)
   add_custom_target(${name}_tfgen DEPENDS ${outputs})

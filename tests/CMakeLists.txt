@@ -228,6 +228,10 @@ set_tests_properties(docs_sensitivity_stale docs_building_stale PROPERTIES LABEL
 # Examples 6.1 and 6.4, the SymPy + cvxopt peer, certificates, --check, strict
 # compiles of the emitted headers, bad input.
 add_test(NAME convex COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
+# The verdicts (certified 0, refuted 1, bad input 2, not established 3) of sos,
+# --certificate, --check and analyze; every hypothesis of the certificate
+# checker broken in turn; the problem's identity (docs/convex.md).
+add_test(NAME convex_verdicts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_verdicts.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
 # Output variants of the convex controllers: --lang c, --scalar float, strict
 # compiles, C = C++ bit for bit, float against double, the option rules.
 add_test(NAME convex_variants COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_variants.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
@@ -242,7 +246,7 @@ target_compile_options(convex_add_controller PRIVATE -Wall -Wextra -Wpedantic -W
 target_link_libraries(convex_add_controller PRIVATE ex6_4 pendulum)
 add_test(NAME convex_add_controller COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_add_controller.sh
   $<TARGET_FILE:convex_add_controller> $<TARGET_PROPERTY:ex6_4,INTERFACE_TFGEN_MANIFEST>
-  $<TARGET_PROPERTY:pendulum,INTERFACE_TFGEN_MANIFEST> ${PROJECT_SOURCE_DIR})
+  $<TARGET_PROPERTY:pendulum,INTERFACE_TFGEN_MANIFEST> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:tfgen>)
 
 # --- Part II in closed loop (issue 13, docs/convex.md) ---------------------------
 # tfsim state: Figures 6.5, 6.6, 7.1, Examples 6.2/6.3 without control, the

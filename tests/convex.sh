@@ -2,7 +2,8 @@
 # Convex synthesis (issue 12): Example 6.1 (LMI), Example 6.4 (SOS) against
 # the SymPy + cvxopt peer, the exact certificate and its checker, --check on
 # the thesis's printed controller, the emitted headers compiled strictly and
-# evaluated, bad input (exit 2, one line, nothing written), infeasible (exit 1).
+# evaluated, bad input (exit 2, one line, nothing written), infeasible (not
+# established, exit 3; tests/convex_verdicts.sh has the verdicts in full).
 set -u
 tfgen=$1; src=$2
 py=/usr/bin/python3
@@ -27,7 +28,7 @@ ev = np.linalg.eigvals(A + B @ K)
 sys.exit(0 if max(ev.real) < -1 else 1)
 PY
 
-# A gain bound: ||K|| <= 100, recomputed here from the manifest's K; an impossible one: exit 1, nothing written.
+# A gain bound: ||K|| <= 100, recomputed here from the manifest's K; an impossible one: not established (exit 3), nothing written.
 if "$tfgen" lmi "$src/examples/convex/pendulum.json" --gain-bound 100 --out "$tmp/pg" >"$tmp/lmig.txt" 2>&1 && grep -q "exact LDL^T: holds" "$tmp/lmig.txt"; then ok "lmi pendulum --gain-bound 100"; else bad "lmi gain bound: $(cat "$tmp/lmig.txt")"; fi
 $py - "$tmp/pg/pendulum.json" <<'PY' && ok "gain bound: ||K|| <= 100 (numpy)" || bad "gain bound: ||K||"
 import json, sys, numpy as np
@@ -35,7 +36,7 @@ K = np.array(json.load(open(sys.argv[1]))["controller"]["K"])
 sys.exit(0 if np.linalg.norm(K, 2) <= 100 else 1)
 PY
 "$tfgen" lmi "$src/examples/convex/pendulum.json" --gain-bound 1 --out "$tmp/pg1" >"$tmp/lmig1.txt" 2>&1; rc=$?
-if [ $rc -eq 1 ] && grep -q "no state feedback with decay rate 0 and ||K|| <= 1 exists" "$tmp/lmig1.txt" && [ ! -e "$tmp/pg1" ]; then ok "lmi --gain-bound 1: none exists, exit 1"; else bad "lmi --gain-bound 1: rc=$rc $(cat "$tmp/lmig1.txt")"; fi
+if [ $rc -eq 3 ] && grep -q "^tfgen: not established: .*no state feedback with decay rate 0 and ||K|| <= 1" "$tmp/lmig1.txt" && [ ! -e "$tmp/pg1" ]; then ok "lmi --gain-bound 1: not established, exit 3"; else bad "lmi --gain-bound 1: rc=$rc $(cat "$tmp/lmig1.txt")"; fi
 
 # --- Example 6.4 ---
 if "$tfgen" sos "$src/examples/convex/ex6_4.json" --out "$tmp/s" >"$tmp/sos.txt" 2>&1 && grep -q "^certificate: exact" "$tmp/sos.txt"; then ok "sos ex6_4 exact"; else bad "sos ex6_4: $(cat "$tmp/sos.txt")"; fi
@@ -66,7 +67,8 @@ w = json.loads(json.dumps(c)); w["c"][0] = w["c"][0].replace("x1", "x1*(1+1/1000
 json.dump(w, open(sys.argv[3], "w"))
 PY
 for w in wrong_gram wrong_c; do
-  if "$tfgen" sos --certificate "$tmp/$w.json" >"$tmp/$w.txt"; then bad "$w accepted"; else grep -q "rejected" "$tmp/$w.txt" && ok "$w rejected: $(cut -c1-90 "$tmp/$w.txt")" || bad "$w"; fi
+  "$tfgen" sos --certificate "$tmp/$w.json" >"$tmp/$w.txt" 2>&1; rc=$?
+  if [ $rc -eq 0 ]; then bad "$w accepted"; else [ $rc -eq 3 ] && grep -q "^tfgen: not established: certificate rejected" "$tmp/$w.txt" && ok "$w rejected: $(cut -c1-90 "$tmp/$w.txt")" || bad "$w"; fi
 done
 # The thesis's printed controller: x2^2 coefficient of G is -14 k2 - 8 < 0 for k2 = -0.57 > -4/7.
 "$tfgen" sos "$src/examples/convex/ex6_4.json" --check "u=-1.22*x1 - 0.57*x2 - 0.129*x2^3" >"$tmp/chk.txt"; rc=$?
@@ -116,9 +118,12 @@ def drop(w): del w["blocks"][2]
 def dup(w): w["parameters"] = ["p", "x2"]   # x2 would parse as a constant: d/dx2 lost
 out("wrong_s1", s1); out("wrong_weight", state_weight); out("wrong_drop", drop); out("wrong_dup", dup)
 PY
-for w in wrong_s1:identity wrong_weight:"neither a positive constant" wrong_drop:identity wrong_dup:"used twice"; do
-  f=${w%%:*}; why=${w#*:}
-  if "$tfgen" sos --certificate "$tmp/$f.json" >"$tmp/$f.txt"; then bad "$f accepted"; else grep -q "rejected.*$why" "$tmp/$f.txt" && ok "$f rejected: $(cut -c1-90 "$tmp/$f.txt")" || bad "$f: $(cat "$tmp/$f.txt")"; fi
+# rejected (not established, exit 3); a name used twice is a malformed certificate (bad input, exit 2)
+for w in "wrong_s1:3:rejected: the identity" "wrong_weight:3:rejected: weight .* neither a positive constant" "wrong_drop:3:rejected: the identity" \
+         "wrong_dup:2:error: --certificate: .*parameters: a name is used twice"; do
+  f=${w%%:*}; why=${w#*:}; want=${why%%:*}; why=${why#*:}
+  "$tfgen" sos --certificate "$tmp/$f.json" >"$tmp/$f.txt" 2>&1; rc=$?
+  if [ $rc -eq 0 ]; then bad "$f accepted"; else [ $rc -eq "$want" ] && grep -q "^tfgen: .*$why" "$tmp/$f.txt" && ok "$f rejected: $(cut -c1-90 "$tmp/$f.txt")" || bad "$f: $(cat "$tmp/$f.txt")"; fi
 done
 # multipliers.degree 4: s_j on x1..x2^2 (5x5 blocks); a larger feasible set, so the l1 optimum cannot grow
 sed 's/"multipliers": {"degree": 2}/"multipliers": {"degree": 4}/' "$e73" >"$tmp/e73d4.json"
@@ -173,7 +178,7 @@ if g++ -std=c++17 -O0 "$src/tests/convex_expr_eq.cpp" $(pkg-config --cflags --li
   sed 's/"alpha": 2/"alpha": 3/' "$src/examples/convex/ex6_2.json" >"$tmp/a3.json"
   "$tfgen" analyze "$tmp/a3.json" --format json >"$tmp/a3out.json"; rc=$?
   got=$($py -c "import json;print(json.load(open('$tmp/a3out.json'))['divergence'])" 2>/dev/null)
-  if [ $rc -eq 1 ] && "$tmp/expr_eq" "$got" "(8 - 2*x1)*(x1^2+x2^2)^(-3)" x1 x2 >/dev/null && grep -q '"P_nonnegative": "none"' "$tmp/a3out.json"; then ok "ex6_2, alpha 3: div = (8 - 2 x1)|x|^-6, P >= 0 not certified (rc=1)"; else bad "ex6_2 alpha 3: rc=$rc $got"; fi
+  if [ $rc -eq 3 ] && "$tmp/expr_eq" "$got" "(8 - 2*x1)*(x1^2+x2^2)^(-3)" x1 x2 >/dev/null && grep -q '"P_nonnegative": "none"' "$tmp/a3out.json"; then ok "ex6_2, alpha 3: div = (8 - 2 x1)|x|^-6, P >= 0 not certified: not established (rc=3)"; else bad "ex6_2 alpha 3: rc=$rc $got"; fi
   # the comparison can fail: 6.2's divergence is not 6.3's
   if "$tmp/expr_eq" "$($py -c "import json;print(json.load(open('$tmp/an6_2.json'))['divergence'])")" "16*x2^2*(x1^2+x2^2)^(-3)" x1 x2 >/dev/null; then bad "expr_eq accepts a wrong divergence"; else ok "expr_eq rejects 6.2 against 6.3's divergence"; fi
   "$tfgen" analyze "$src/examples/convex/ex6_2.json" | grep -q "^P factored = 4\*(x2^2 + x1^2)$" && ok "ex6_2 P factored = 4*(x2^2 + x1^2)" || bad "ex6_2 factored"
@@ -274,13 +279,13 @@ expect 2 "f\[1\]: f\(0, p\) must be 0" "{$H, \"f\": [\"x2\", \"1 + x1\"], $D}"
 expect 2 "density.b: is not positive definite" "{$H, \"f\": [\"x2\", \"0\"], \"density\": {\"b\": \"x1^2 - x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1]}}}"
 expect 2 "density.alpha: 1 fails the integrability .* smallest integer alpha that passes is 3" "{$H, \"f\": [\"x2 - x1^3 + x1^2\", \"0\"], \"density\": {\"b\": \"3*x1^2 + 2*x1*x2 + 2*x2^2\", \"alpha\": 1, \"c\": {\"degrees\": [1, 2, 3]}}}"
 expect 2 "not valid JSON" "{$H,"
-expect 1 "no controller of this form exists" "{$H, \"f\": [\"x1\", \"0\"], \"density\": {\"b\": \"x1^2 + x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1]}}}"
+expect 3 "^tfgen: not established: no controller of this form exists" "{$H, \"f\": [\"x1\", \"0\"], \"density\": {\"b\": \"x1^2 + x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1]}}}"
 expect 2 "lmi.A: must be 2 rows" "{$H, \"f\": [\"x2\", \"0\"], \"lmi\": {\"A\": [[0, 1]], \"B\": [[0], [1]]}}" lmi
 P73='"parameters": {"p": [0.7, 1.3]}, "f": ["p*x2 - x1^3 + x1^2", "0"]'
 expect 2 "parameters.p: lo must be below hi" "{$H, \"parameters\": {\"p\": [1.3, 0.7]}, \"f\": [\"p*x2 - x1^3 + x1^2\", \"0\"], $D}"
 expect 2 "density.b: must not depend on the parameter p" "{$H, $P73, \"density\": {\"b\": \"3*x1^2 + 2*x1*x2 + 2*p*x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1, 2, 3]}}}"
 # q*x1^2 in f puts q*x1^3 in G: no square (x1*q is outside the Newton polytope) and no s_j(x) c_j(q) with s_j quadratic makes it
-expect 1 "no controller of this form exists.*21 constraints" "{$H, \"parameters\": {\"p\": [0.7, 1.3], \"q\": [-1, 1.1]}, \"f\": [\"p*x2 - x1^3 + q*x1^2\", \"0\"], $D}"
+expect 3 "^tfgen: not established: no controller of this form exists.*21 constraints" "{$H, \"parameters\": {\"p\": [0.7, 1.3], \"q\": [-1, 1.1]}, \"f\": [\"p*x2 - x1^3 + q*x1^2\", \"0\"], $D}"
 expect 2 "density.multipliers: must be .* d even" "{$H, $P73, \"density\": {\"b\": \"3*x1^2 + 2*x1*x2 + 2*x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1, 2, 3]}, \"multipliers\": {\"degree\": 3}}}"
 "$tfgen" sos "$e73" --check "u=-p*x1" >"$tmp/o" 2>"$tmp/e"; rc=$?
 [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/e")" -eq 1 ] && grep -q -- "--check: cannot parse" "$tmp/e" && ok "rc=2 $(cat "$tmp/e")" || bad "--check with p: rc=$rc $(cat "$tmp/e")"

@@ -2,12 +2,12 @@
 # tfgen_add_controller(NAME PROBLEM FILE KIND lmi|sos|strict ...): the controllers
 # built by CMake (tests/convex_add_controller.c) against the exact
 # coefficients of their manifests; and its argument rules, at configure time
-# of a scratch project. Args: the test program, ex6_4.json, pendulum.json,
-# the source tree.
+# of a scratch project; the build fails unless the controller is certified.
+# Args: the test program, ex6_4.json, pendulum.json, the source tree, tfgen.
 set -u
 "$1" >/tmp/convex_add_controller.$$ || { echo "FAIL: program"; exit 1; }
 /usr/bin/python3 - /tmp/convex_add_controller.$$ "$2" "$3" <<'PY'; rc=$?
-import json, sys
+import json, struct, sys
 from fractions import Fraction as Fr
 rows = [[float.fromhex(v) for v in l.split()] for l in open(sys.argv[1])]
 sos = json.load(open(sys.argv[2])); lmi = json.load(open(sys.argv[3]))
@@ -21,7 +21,7 @@ def mono(m, x):
     return p
 worst_f = worst_d = 0
 for x1, x2, x3, x4, uf, ud in rows:
-    xf = [float(__import__("numpy").float32(x1)), float(__import__("numpy").float32(x2))]
+    xf = [struct.unpack("f", struct.pack("f", v))[0] for v in (x1, x2)]   # the float the C program read
     u_sos = sum(float(c) * mono(m, xf) for c, m in coef)
     u_lmi = sum(float(k) * v for k, v in zip(K, (x1, x2, x3, x4)))
     worst_f = max(worst_f, abs(uf - u_sos) / (1 + abs(u_sos)))
@@ -49,4 +49,34 @@ refuse "PLANT does not apply to a PROBLEM file of KIND lmi or sos" "ex6_4 PROBLE
 refuse "N does not apply to a strict-feedback PROBLEM file" "kkk PROBLEM $src/examples/strict/kkk_x1sq.json KIND strict N 3"
 refuse "unknown arguments: FOO" "kkk PROBLEM $src/examples/strict/kkk_x1sq.json KIND strict FOO"
 refuse "the problem file's \"name\" is 'ex6_4', not 'other'" "other PROBLEM $ex/ex6_4.json KIND sos"
+
+# build NAME FILE: builds tfgen_add_controller(NAME PROBLEM FILE KIND sos) in a scratch project
+# with the real tfgen ($5); rc of the build in brc, its log in $tmp/blog.
+build() {
+  printf 'cmake_minimum_required(VERSION 3.18)\nproject(t LANGUAGES NONE)\ninclude(%s/cmake/tfgenAddController.cmake)\nset_property(GLOBAL PROPERTY TFGEN_COMMAND %s)\ntfgen_add_controller(%s PROBLEM %s KIND sos LANG c)\n' \
+    "$src" "$tfgen" "$1" "$2" >"$tmp/CMakeLists.txt"
+  rm -rf "$tmp/b"
+  cmake -S "$tmp" -B "$tmp/b" >"$tmp/blog" 2>&1 && cmake --build "$tmp/b" --target "$1_tfgen" >>"$tmp/blog" 2>&1; brc=$?
+}
+tfgen=$5
+# The build fails unless the controller is certified, and leaves no header behind.
+/usr/bin/python3 - "$ex/ex6_4.json" "$tmp/unc.json" "$tmp/d7.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["name"] = "unc"; d["f"] = ["x1", "0"]; d["density"]["b"] = "x1^2 + x2^2"
+d["density"]["c"]["degrees"] = [1]; json.dump(d, open(sys.argv[2], "w"))   # x1' = x1 is not controllable
+d = json.load(open(sys.argv[1])); d["density"]["c"]["degrees"] = [1, 2, 3, 4, 5, 6, 7]; d["density"]["alpha"] = 5
+json.dump(d, open(sys.argv[3], "w"))   # numerical only (docs/convex.md)
+PY
+build unc "$tmp/unc.json"
+if [ $brc -ne 0 ] && tr '\n' ' ' <"$tmp/blog" | tr -s ' ' | grep -q "tfgen_add_controller(unc): no certified controller (tfgen: not established)" \
+   && [ ! -e "$tmp/b/tfgen/unc/unc.h" ]; then echo "ok: build fails without a certified controller (not established)"
+else echo "FAIL: uncontrollable problem: brc=$brc $(tail -5 "$tmp/blog")"; rc=1; fi
+"$tfgen" sos "$tmp/d7.json" --out "$tmp/d7" >/dev/null 2>&1; trc=$?
+build ex6_4 "$tmp/d7.json"
+if [ $trc -ne 0 ] && [ $brc -ne 0 ] && [ -e "$tmp/d7/ex6_4.hpp" ] && [ ! -e "$tmp/b/tfgen/ex6_4/ex6_4.h" ] && [ ! -e "$tmp/b/tfgen/ex6_4/ex6_4.json" ]; then
+  echo "ok: numerical only (tfgen exit $trc, files written): the build fails and removes them"
+elif [ $trc -eq 0 ] && [ $brc -eq 0 ] && [ -e "$tmp/b/tfgen/ex6_4/ex6_4.h" ]; then echo "ok: c degrees 1..7 certified: the build succeeds"
+else echo "FAIL: c degrees 1..7: tfgen rc=$trc build rc=$brc $(tail -5 "$tmp/blog")"; rc=1; fi
+build ex6_4 "$ex/ex6_4.json"
+if [ $brc -eq 0 ] && [ -e "$tmp/b/tfgen/ex6_4/ex6_4.h" ]; then echo "ok: certified: the build succeeds"; else echo "FAIL: ex6_4 build: $(tail -5 "$tmp/blog")"; rc=1; fi
 exit $rc

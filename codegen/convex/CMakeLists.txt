@@ -2,6 +2,8 @@
 # and SOS synthesis, CSDP in a child process, exact certificates, emission.
 add_library(tfgen_convex STATIC
   poly.cpp ldl.cpp putinar.cpp exact.cpp analyze.cpp problem.cpp density_input.cpp sdp.cpp csdp_child.cpp lmi.cpp emit.cpp variant_cli.cpp cli.cpp sos_cli.cpp newton.cpp sos.cpp certificate.cpp check.cpp plant.cpp)
+# The hypotheses of Theorem 6, the certificate checker, the problem's identity.
+target_sources(tfgen_convex PRIVATE hypotheses.cpp certificate_check.cpp identity.cpp)
 # The convex controller's template, compiled in; tfgen_add_controller and the
 # install rules see it with the others. jacobian.h{pp}.in is shared with the
 # tuning-functions front end (listed there).

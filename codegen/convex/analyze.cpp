@@ -6,6 +6,8 @@
 #include "convex/variant_cli.hpp"
 
 #include "convex/certificate.hpp"
+#include "convex/hypotheses.hpp"
+#include "emit/verdict.hpp"
 #include "emit/numbers.hpp"
 
 #include <CLI/CLI.hpp>
@@ -24,6 +26,9 @@ void check_closed(const Problem& pr) {
     if (!is_rational_polynomial(pr.f[i], pr.x)) throw InputError(fmt::format("f[{}]: must be a polynomial in the states", i));
   if (!(GiNaC::expand(pr.h) - 1).is_zero()) throw InputError("h: tfgen analyze takes polynomial f (h = 1)");
   check_b(pr);
+  // rho = a / b^alpha >= 0: a proved positive (hypotheses.hpp), never assumed
+  if (const std::string why = positive_by_even_terms(*pr.density->a, pr.x, "a"); !why.empty())
+    throw InputError("density.a: " + why);
 }
 
 std::string poly(const Problem& pr, const GiNaC::ex& e) { return poly_string(terms_of(e, pr.x), pr.states); }
@@ -76,8 +81,7 @@ void certify(const Problem& pr, Analysis& an) {
     return;
   }
   const ExactGram g = exact_gram(A.g0, B, fx.gram);
-  an.certificate = certificate_json(pr, {}, B, g.Q);
-  an.certificate["a"] = poly(pr, *pr.density->a);
+  an.certificate = certificate_json(pr, {}, B, g.Q);  // with the given a
   const CheckResult r = check_certificate(an.certificate);
   an.certified = g.ok && r.ok;
   an.why = g.ok ? r.why : g.why;
@@ -107,15 +111,13 @@ Analysis analyze(const Problem& pr) {
 namespace tfgen::convex {
 namespace {
 
-// Spec 3.3: rho f / |x| integrable on |x| >= 1 when alpha d_b > D - 1 + n (d_b = 2).
-std::string integrability(const Problem& pr, bool& holds) {
+// Spec 3.3: rho f / |x| integrable on |x| >= 1 when alpha d_b > D - 1 + n (d_b = 2), D the degree of a f.
+std::string integrability_text(const Problem& pr, bool& holds) {
   int D = 0;
-  for (const auto& fi : pr.f)
-    for (const auto& [mo, c] : terms_of(*pr.density->a * fi, pr.x)) D = std::max(D, degree(mo));
-  const int bound = D - 1 + static_cast<int>(pr.n());
-  holds = pr.density->alpha * 2 > bound;
-  return fmt::format("alpha*2 = {} {} D - 1 + n = {} (D = {}, n = {})", rat_str(pr.density->alpha * 2),
-                     holds ? ">" : "<=", bound, D, pr.n());
+  for (const auto& fi : pr.f) D = std::max(D, x_degree(*pr.density->a * fi, pr.x));
+  const Integrability in = integrability(D, pr.h, pr.density->alpha, pr.x);
+  holds = in.holds;
+  return in.text;
 }
 
 void print_text(const Problem& pr, const Analysis& an, const std::string& integ, bool holds) {
@@ -159,10 +161,12 @@ int run_analyze(int argc, char** argv) {
   check_closed(pr);
   const Analysis an = analyze(pr);
   bool holds = false;
-  const std::string integ = integrability(pr, holds);
+  const std::string integ = integrability_text(pr, holds);
   if (format == "json") print_json(pr, an, integ, holds);
   else print_text(pr, an, integ, holds);
-  return an.certified && holds ? 0 : 1;
+  if (!holds) throw NotEstablished("the integrability condition of spec 3.3 fails: " + integ);
+  if (!an.certified) throw NotEstablished("P >= 0 is not certified: " + an.why);
+  return 0;
 }
 
 }  // namespace tfgen::convex

@@ -50,7 +50,7 @@ ControllerCode lmi_code(const Problem& pr, const LmiResult& r, const std::string
     }
     c.u.push_back(u);
   }
-  c.certified = r.check.exact ? "exact (P > 0 and the Lyapunov inequality by exact LDL^T)" : "numerical";
+  c.certified = r.check.ok ? "exact (P > 0 and the Lyapunov inequality by exact LDL^T)" : "numerical";
   c.manifest["problem"] = pr.raw;
   c.manifest["controller"] = {{"K", K}, {"K_exact", Kexact}};
   nlohmann::ordered_json P = nlohmann::ordered_json::array();
@@ -61,7 +61,7 @@ ControllerCode lmi_code(const Problem& pr, const LmiResult& r, const std::string
   c.manifest["lyapunov"] = {{"P", P}, {"decay", rat_str(r.decay)}};
   c.manifest["gain_bound"] = r.gain_bound > 0 ? nlohmann::json(r.gain_bound) : nlohmann::json(nullptr);
   c.manifest["norm_K"] = r.check.norm_K;
-  c.manifest["certificate"] = {{"certified", r.check.exact ? "exact" : "numerical"},
+  c.manifest["certificate"] = {{"certified", r.check.ok ? "exact" : "numerical"},
                                {"max_real_eig_closed_loop", r.check.max_real_eig},
                                {"min_eig_P", r.check.min_eig_P},
                                {"max_eig_lyapunov", r.check.max_eig_lyap}};
@@ -105,7 +105,6 @@ int run_lmi(int argc, char** argv) {
               r.check.max_real_eig, rat_str(-decay).c_str(), r.check.min_eig_P, r.check.max_eig_lyap,
               r.check.exact ? "holds" : ("fails, " + r.check.why).c_str(), r.check.norm_K,
               gain_bound > 0 ? fmt::format(" (bound {})", gain_bound).c_str() : "");
-  if (!r.check.ok) throw std::runtime_error("lmi: the synthesised K fails the independent check");
   std::string command = "tfgen lmi " + file;
   if (!decay_text.empty()) command += " --decay " + decay_text;
   if (gb->count()) command += fmt::format(" --gain-bound {}", gain_bound);
@@ -116,6 +115,10 @@ int run_lmi(int argc, char** argv) {
   const EmittedFiles f = emit_controller(code);
   write_files(out, f);
   for (const auto& [name, text] : f.files) std::printf("wrote %s/%s\n", out.c_str(), name.c_str());
+  if (!r.check.ok)  // certified only when P > 0 and the Lyapunov inequality hold exactly for K and P as emitted
+    throw NotEstablished("the synthesised K has no exact certificate (numerical only: " +
+                         (r.check.why.empty() ? std::string("the eigenvalue checks fail") : r.check.why) +
+                         "); its files are written, marked numerical");
   return 0;
 }
 

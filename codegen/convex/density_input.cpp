@@ -1,5 +1,6 @@
 // The "density" object of a problem file (spec 3.2, 7) and the checks of
 // spec 3.3 that density synthesis needs.
+#include "convex/hypotheses.hpp"
 #include "convex/ldl.hpp"
 #include "convex/problem.hpp"
 #include "emit/numbers.hpp"
@@ -101,63 +102,11 @@ void read_density(const ordered_json& d, Problem& pr, const GiNaC::symtab& table
   pr.density = dn;
 }
 
-// b positive definite: a quadratic form whose matrix has an exact LDL^T with
-// positive pivots (spec 3.3).
+// b positive definite (spec 3.3), the rule of hypotheses.hpp.
 void check_b(const Problem& pr) {
-  const Density& d = *pr.density;
-  for (const auto& p : pr.p)
-    if (d.b.has(p)) throw InputError("density.b: must not depend on the parameter " + p.get_name() + " (b is fixed)");
-  if (!is_rational_polynomial(d.b, pr.x)) throw InputError("density.b: must be a polynomial in the states");
-  const std::size_t n = pr.n();
-  RatMatrix H(n, std::vector<Rational>(n, 0));
-  for (const auto& [mo, c] : terms_of(d.b, pr.x)) {
-    if (degree(mo) != 2) throw InputError("density.b: only quadratic forms are supported yet (b has the term " +
-                                         mono_str(mo, pr.states) + ")");
-    std::vector<std::size_t> idx;
-    for (std::size_t k = 0; k < n; ++k)
-      for (int e = 0; e < mo[k]; ++e) idx.push_back(k);
-    if (idx[0] == idx[1]) H[idx[0]][idx[0]] = c;
-    else H[idx[0]][idx[1]] = H[idx[1]][idx[0]] = c / 2;
-  }
-  if (!ldl_definiteness(H).pd) throw InputError("density.b: is not positive definite");
+  const std::string why = b_positive_definite(pr.density->b, pr.x, pr.p);
+  if (!why.empty()) throw InputError("density.b: " + why);
 }
-
-namespace {
-
-int x_degree(const GiNaC::ex& e, const Problem& pr) {
-  int d = 0;
-  for (const auto& [mo, c] : terms_of(e, pr.xp())) {
-    int dx = 0;
-    for (std::size_t k = 0; k < pr.n(); ++k) dx += mo[k];
-    d = std::max(d, dx);
-  }
-  return d;
-}
-
-}  // namespace
-
-namespace {
-
-// (6.31) needs h > 0 on all of R^n. Proved exactly for h = h(0) + a sum of
-// positive multiples of even monomials (every exponent even), h(0) > 0, so
-// h >= h(0) > 0 (e.g. 1 + x1^2); any other h is refused, never assumed.
-void check_h_positive(const Problem& pr) {
-  if (!is_rational_polynomial(pr.h, pr.x)) throw InputError("h: must be a polynomial in the states (not the parameters)");
-  const GiNaC::ex h = GiNaC::expand(pr.h);
-  GiNaC::exmap at0;
-  for (const auto& x : pr.x) at0[x] = 0;
-  const GiNaC::ex h0 = h.subs(at0);
-  if (!GiNaC::is_a<GiNaC::numeric>(h0) || !GiNaC::ex_to<GiNaC::numeric>(h0).is_positive())
-    throw InputError("h: h(0) must be > 0 (h is the positive common denominator of f and g)");
-  for (const auto& [mono, c] : terms_of(h - h0, pr.x)) {
-    bool even = true;
-    for (int e : mono) even = even && e % 2 == 0;
-    if (!even || !cln::plusp(c))
-      throw InputError("h: positivity is proved only for h = h(0) + positive multiples of even monomials (e.g. 1 + x1^2)");
-  }
-}
-
-}  // namespace
 
 void check_density(const Problem& pr) {
   if (!pr.density) throw InputError("density: missing (tfgen sos needs it)");
@@ -171,24 +120,25 @@ void check_density(const Problem& pr) {
       if (!is_rational_polynomial(pr.g[i][k], xp))
         throw InputError(fmt::format("g[{}][{}]: must be a polynomial in the states and parameters for sos", i, k));
   }
-  check_h_positive(pr);
+  // (6.31) needs h > 0 on all of R^n: proved, never assumed (hypotheses.hpp).
+  if (const std::string why = positive_by_even_terms(pr.h, pr.x, "h"); !why.empty())
+    throw InputError("h: " + why + (why[0] == 'h' ? " (h is the positive common denominator of f and g)" : ""));
   check_b(pr);
-  // Integrability (spec 3.3): alpha d_b > D - 1 + n with D the x-degree of F = f a + g c
-  // (rational case: of F~ minus that of h).
-  int D = 0, dc = 0;
+  // Integrability (spec 3.3): alpha d_b > D - 1 + n with D the x-degree of F = F~ / h,
+  // F~ = f a + g c over the monomials c may use.
+  int Dt = 0, dc = 0;
   for (const auto& ck : pr.density->c_monomials)
     for (const auto& mo : ck) dc = std::max(dc, degree(mo));
   for (std::size_t i = 0; i < pr.n(); ++i) {
-    D = std::max(D, x_degree(pr.f[i], pr));
+    Dt = std::max(Dt, x_degree(pr.f[i], pr.x));
     for (std::size_t k = 0; k < pr.m(); ++k)
-      if (!pr.g[i][k].is_zero()) D = std::max(D, x_degree(pr.g[i][k], pr) + dc);
+      if (!pr.g[i][k].is_zero()) Dt = std::max(Dt, x_degree(pr.g[i][k], pr.x) + dc);
   }
-  D -= x_degree(pr.h, pr);  // (6.31): F = F~ / h
-  const int bound = D - 1 + static_cast<int>(pr.n());  // need alpha * 2 > bound
-  if (!(pr.density->alpha * 2 > bound))
+  const Integrability in = integrability(Dt, pr.h, pr.density->alpha, pr.x);
+  if (!in.holds)
     throw InputError(fmt::format("density.alpha: {} fails the integrability condition alpha*2 > D - 1 + n = {} "
                                 "(D = {}, n = {}); the smallest integer alpha that passes is {}",
-                                pr.density->alpha_text, bound, D, pr.n(), bound / 2 + 1));
+                                pr.density->alpha_text, in.bound, in.D, pr.n(), in.bound / 2 + 1));
 }
 
 }  // namespace tfgen::convex

@@ -217,14 +217,14 @@ int run_synthesis(const Problem& pr, const SosArgs& a) {
                 poly_text(s.support, printed, k, pr.xp_names()).c_str(), a.digits);
   const Clock::time_point t_cert = Clock::now();
   const nlohmann::ordered_json cert = certificate_json(pr, s.c, s.basis, s.gram.Q, s.mult, s.gram.S);
-  CheckResult chk = check_certificate(cert);
-  if (chk.ok && !covers(chk, pr)) chk.ok = false, chk.why = "the certificate's box (" + chk.claim + ") misses the problem's";
+  const CheckResult chk = check_certificate(cert);  // every hypothesis, the parameter box, the problem's hash
   const double certificate_s = s.certificate_s + seconds_since(t_cert);
   const Clock::time_point t_emit = Clock::now();
   const bool exact = s.gram.ok && chk.ok;
   std::printf("margin (smallest Gram eigenvalue): interior %.4g, rounded controller %.4g\n", s.margin, s.margin_fixed);
-  std::printf("certificate: %s\n", exact ? "exact (rational Gram matrices, identity and LDL^T checked exactly)"
-                                         : ("numerical only: " + (s.gram.ok ? chk.why : s.gram.why)).c_str());
+  const std::string why = s.gram.ok ? chk.why : s.gram.why;
+  std::printf("certificate: %s\n", exact ? "exact (rational Gram matrices, identity, LDL^T and every hypothesis checked exactly)"
+                                         : ("numerical only: " + why).c_str());
   if (exact) std::printf("proved: %s\n", chk.claim.c_str());
   ControllerCode code = density_code(pr, s, cert, "tfgen sos " + a.file, exact, chk.claim);
   code.variant = a.variant;
@@ -235,6 +235,9 @@ int run_synthesis(const Problem& pr, const SosArgs& a) {
   write_files(a.out, f);
   for (const auto& [name, text] : f.files) std::printf("wrote %s/%s\n", a.out.c_str(), name.c_str());
   if (a.stats) print_stats(s, certificate_s, seconds_since(t_emit));
+  if (!exact)  // spec 3.4: certified only with an exact certificate
+    throw NotEstablished("no exact certificate for the emitted controller (numerical only: " + why +
+                         "); its files are written, marked numerical");
   return 0;
 }
 
@@ -243,18 +246,37 @@ int run_synthesis(const Problem& pr, const SosArgs& a) {
 int run_check(const Problem& pr, const SosArgs& a);
 
 namespace {
-int verify_certificate_file(const std::string& path) {
+nlohmann::ordered_json read_certificate(const std::string& path) {
   std::ifstream is(path);
-  nlohmann::ordered_json j;
+  if (!is) throw InputError("--certificate: cannot read '" + path + "'");
   try {
-    j = nlohmann::ordered_json::parse(is);
-  } catch (const std::exception& e) {
+    return nlohmann::ordered_json::parse(is);
+  } catch (const std::exception&) {
     throw InputError("--certificate: '" + path + "' is not valid JSON");
   }
-  const CheckResult r = check_certificate(j);
-  if (r.ok) std::printf("certificate holds: G = sum weight z'Qz exactly, every Q >= 0 by exact LDL^T; %s\n", r.claim.c_str());
-  else std::printf("certificate rejected: %s\n", r.why.c_str());
-  return r.ok ? 0 : 1;
+}
+
+// --certificate C [FILE]: certified (exit 0) only when every hypothesis and
+// the identity hold exactly; with FILE, the certificate must be FILE's problem.
+int verify_certificate_file(const std::string& path, const std::string& problem_file) {
+  const nlohmann::ordered_json j = read_certificate(path);
+  CheckResult r;
+  try {
+    r = check_certificate(j);
+  } catch (const InputError& e) {
+    throw InputError("--certificate: '" + path + "': " + e.what());
+  }
+  if (!problem_file.empty()) {
+    const Problem pr = read_problem(problem_file);
+    if (!pr.density) throw InputError(problem_file + ": density: missing (a certificate proves a density)");
+    const std::string d = first_difference(canonical_problem(pr), r.problem);
+    if (!d.empty())
+      throw InputError(fmt::format("--certificate: '{}' is a certificate of another problem: its {} differs from {}", path, d, problem_file));
+  }
+  if (!r.ok) throw NotEstablished("certificate rejected: " + r.why);
+  std::printf("certificate holds: every hypothesis of Theorem 6 checked exactly, G = sum weight z'Qz exactly, "
+              "every Q >= 0 by exact LDL^T; %s\n", r.claim.c_str());
+  return 0;
 }
 }  // namespace
 
@@ -265,8 +287,9 @@ int run_sos(int argc, char** argv) {
   app.add_option("--out", a.out, "output directory (default .)");
   app.add_option("--digits", a.digits, "significant digits of the printed coefficients of c (default 5)")
       ->check(CLI::Range(2, 15));
-  app.add_option("--certificate", a.certificate, "re-check a NAME.certificate.json without the solver (FILE unused)");
-  app.add_option("--check", a.check, "decide whether a given controller satisfies (6.18): \"u=EXPR\"");
+  auto* cert_opt = app.add_option("--certificate", a.certificate,
+                                  "re-check a NAME.certificate.json without the solver (with FILE: and that it is FILE's problem)");
+  auto* check_opt = app.add_option("--check", a.check, "decide whether a given controller satisfies (6.18): \"u=EXPR\"");
   app.add_flag("--stats", a.stats, "print one line 'stats: {...}' of wall times (set-up, solve, certificate, emission)");
   VariantArgs va;
   add_variant_options(app, va);
@@ -274,11 +297,14 @@ int run_sos(int argc, char** argv) {
   a.variant = variant_of(app, va);
   a.jacobian = va.jacobian;
   a.mex = va.mex();
+  if (cert_opt->count() && a.certificate.empty()) throw InputError("--certificate: needs a certificate file, got ''");
+  if (check_opt->count() && a.check.empty()) throw InputError("--check: needs \"INPUT=EXPR\" for each input, got ''");
+  if (!a.certificate.empty() && !a.check.empty()) throw InputError("--check: re-checks a controller, --certificate a certificate: give one");
   if (!a.certificate.empty()) refuse_variant(app, "--certificate");
   if (!a.check.empty()) refuse_variant(app, "--check");
   if (a.stats && (!a.check.empty() || !a.certificate.empty()))
     throw InputError("--stats times a synthesis and needs neither --check nor --certificate (it has no effect there)");
-  if (!a.certificate.empty()) return verify_certificate_file(a.certificate);
+  if (!a.certificate.empty()) return verify_certificate_file(a.certificate, a.file);
   if (a.file.empty()) throw InputError("FILE: a problem file is required");
   const Problem pr = read_problem(a.file);
   check_density(pr);

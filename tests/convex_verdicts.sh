@@ -1,0 +1,156 @@
+#!/usr/bin/env bash
+# The verdicts of tfgen sos / --certificate / --check / analyze (docs/convex.md
+# "Verdicts and exit codes"): certified 0, refuted 1, bad input 2, not
+# established 3. The certificate checker rejects a certificate with each
+# hypothesis of Theorem 6 broken in turn, a hand-written certificate of the
+# unstable x' = x, and a certificate of another problem. Fast (seconds).
+# Args: tfgen, the source tree.
+set -u
+tfgen=$1; src=$2; ex=$src/examples/convex
+py=/usr/bin/python3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fails=0
+ok() { echo "ok: $*"; }
+bad() { echo "FAIL: $*"; fails=$((fails+1)); }
+# verdict WANT_RC PATTERN ARGS...: tfgen ARGS exits WANT_RC and its last stderr line matches PATTERN (one line)
+verdict() {
+  local want=$1 pattern=$2; shift 2
+  "$tfgen" "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
+  if [ $rc -eq "$want" ] && [ "$(wc -l <"$tmp/err")" -le 1 ] && grep -qE -- "$pattern" "$tmp/err" "$tmp/out"; then
+    ok "rc=$rc $(cat "$tmp/err")$([ -s "$tmp/err" ] || head -c 100 "$tmp/out")"
+  else bad "want rc=$want /$pattern/: tfgen $*: rc=$rc $(tail -2 "$tmp/out") $(cat "$tmp/err")"; fi
+}
+
+"$tfgen" sos "$ex/ex6_4.json" --out "$tmp/s" >/dev/null 2>&1 || bad "sos ex6_4"
+"$tfgen" sos "$ex/ex7_3.json" --out "$tmp/e73" >/dev/null 2>&1 || bad "sos ex7_3"
+c64=$tmp/s/ex6_4.certificate.json; c73=$tmp/e73/ex7_3.certificate.json
+
+# --- certified, and the problem's identity ---
+verdict 0 "^certificate holds: every hypothesis" sos --certificate "$c64"
+verdict 0 "^certificate holds: .*p in \[7/10, 13/10\]" sos "$ex/ex7_3.json" --certificate "$c73"
+verdict 0 "^certificate holds" sos "$ex/ex6_4.json" --certificate "$c64"
+verdict 2 "^tfgen: error: --certificate: '.*ex7_3.certificate.json' is a certificate of another problem: its parameters differs from .*ex6_4.json$" \
+  sos "$ex/ex6_4.json" --certificate "$c73"
+$py - "$ex/ex6_4.json" "$tmp/p_f.json" "$tmp/p_alpha.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["f"][0] = "x2 - x1^3 + 2*x1^2"; json.dump(d, open(sys.argv[2], "w"))
+d = json.load(open(sys.argv[1])); d["density"]["alpha"] = 5; json.dump(d, open(sys.argv[3], "w"))
+PY
+verdict 2 "another problem: its f\[0\] differs from" sos "$tmp/p_f.json" --certificate "$c64"
+verdict 2 "another problem: its alpha differs from" sos "$tmp/p_alpha.json" --certificate "$c64"
+# The same problem written differently (terms reordered, 4.0 for 4) is the same problem.
+$py - "$ex/ex6_4.json" "$tmp/p_same.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["f"][0] = "x1^2 + x2 - x1^3"; d["density"]["alpha"] = "8/2"; json.dump(d, open(sys.argv[2], "w"))
+PY
+verdict 0 "^certificate holds" sos "$tmp/p_same.json" --certificate "$c64"
+
+# --- x' = x (unstable), b = x1^2 + x2^2, alpha = 1/2: G = b is a sum of squares, but rho f/|x| is not integrable ---
+cat >"$tmp/xdot_x.json" <<'EOF'
+{"states": ["x1", "x2"], "parameters": [], "parameter_boxes": {}, "inputs": [], "f": ["x1", "x2"], "g": [[], []],
+ "h": "1", "b": "x1^2 + x2^2", "alpha": "1/2", "a": "1", "c": [],
+ "blocks": [{"weight": "1", "basis": ["x1", "x2"], "gram": [["1", "0"], ["0", "1"]]}], "pruned": [], "problem_hash": "none"}
+EOF
+verdict 3 "^tfgen: not established: certificate rejected: integrability .*alpha\*2 = 1 <= D - 1 \+ n = 2 \(D = 1, n = 2\)" \
+  sos --certificate "$tmp/xdot_x.json"
+# x' = 0, alpha 1: integrable, G = 0 = x1*0*x1 "holds", but div(rho f) = 0 is not > 0 almost everywhere.
+$py - "$tmp/xdot_x.json" "$tmp/zero.json" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1])); c["f"] = ["0", "0"]; c["alpha"] = "1"; c["blocks"][0]["gram"] = [["0", "0"], ["0", "0"]]
+json.dump(c, open(sys.argv[2], "w"))
+PY
+verdict 3 "certificate rejected: G is identically 0" sos --certificate "$tmp/zero.json"
+
+# --- each hypothesis broken in turn, from the good certificates: rejected (exit 3), naming the hypothesis ---
+$py - "$c64" "$c73" "$tmp" <<'PY'
+import json, sys
+from fractions import Fraction
+c64, c73, d = json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), sys.argv[3]
+def out(name, base, f):
+    w = json.loads(json.dumps(base)); f(w); json.dump(w, open(f"{d}/{name}.json", "w"))
+def setk(k, v): return lambda w: w.__setitem__(k, v)
+out("b_indefinite", c64, setk("b", "3*x1^2 + 2*x1*x2 - 2*x2^2"))
+out("b_quartic", c64, setk("b", "x1^4 + x2^2"))
+out("b_param", c73, setk("b", "3*x1^2 + 2*x1*x2 + 2*p*x2^2"))
+out("alpha_small", c64, setk("alpha", "1"))
+out("alpha_negative", c64, setk("alpha", "-4"))
+out("a_negative", c64, setk("a", "-1"))
+out("a_state", c64, setk("a", "x1"))
+out("h_sign", c64, setk("h", "1 - x1^2"))
+out("h_zero", c64, setk("h", "x1^2"))
+def f0(w): w["f"][1] = "1"
+out("f_origin", c64, f0)
+def c0(w): w["c"][0] += " + 1/10"
+out("F_origin", c64, c0)
+def gram(w): q = w["blocks"][0]["gram"]; q[0][0] = str(-Fraction(q[0][0]))
+out("gram_indefinite", c64, gram)
+def ident(w): q = w["blocks"][0]["gram"]; q[0][1] = q[1][0] = str(Fraction(q[0][1]) + Fraction(1, 1000))
+out("identity", c64, ident)
+def box(w): w["parameter_boxes"]["p"] = ["7/10", "14/10"]
+out("box", c73, box)
+out("hash", c64, setk("problem_hash", "fnv1a64:0000000000000000"))
+def weight(w): w["blocks"][1]["weight"] = "x1^2*(p - 7/10)"
+out("weight", c73, weight)
+PY
+for case in "b_indefinite|b: is not positive definite" "b_quartic|b: only quadratic forms" "b_param|b: must not depend on the parameter p" \
+            "alpha_small|integrability .*alpha\*2 = 2 <= D - 1 \+ n = 4" "alpha_negative|alpha: must be positive" \
+            "a_negative|a: a\(0\) must be > 0" "a_state|a: a\(0\) must be > 0" "h_sign|h: positivity is proved only" "h_zero|h: h\(0\) must be > 0" \
+            "f_origin|f\[1\]\(0, p\) must be 0" "F_origin|F = f a \+ g c\[1\]\(0, p\) must be 0" \
+            "gram_indefinite|not positive semidefinite: pivot 1 is negative" "identity|the identity G = .* does not hold" \
+            "box|misses parameter_boxes.p \[7/10, 7/5\]" "hash|problem_hash is not the hash" "weight|neither a positive constant"; do
+  f=${case%%|*}; why=${case#*|}
+  verdict 3 "^tfgen: not established: certificate rejected: .*$why" sos --certificate "$tmp/$f.json"
+done
+# malformed: bad input (exit 2), naming the file and the key
+$py - "$c64" "$tmp/nob.json" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1])); del c["b"]; json.dump(c, open(sys.argv[2], "w"))
+PY
+verdict 2 "^tfgen: error: --certificate: '.*nob.json': b: missing$" sos --certificate "$tmp/nob.json"
+printf '{' >"$tmp/broken.json"
+verdict 2 "^tfgen: error: --certificate: '.*broken.json' is not valid JSON$" sos --certificate "$tmp/broken.json"
+verdict 2 "^tfgen: error: --certificate: needs a certificate file" sos --certificate ""
+
+# --- sos: certified only with an exact certificate. Example 6.4 with c of degrees 1..7 (alpha 5): the
+# rounded controller's Gram matrix has a negative pivot: numerical only, not established, exit 3 ---
+$py - "$ex/ex6_4.json" "$tmp/d7.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["density"]["c"]["degrees"] = [1, 2, 3, 4, 5, 6, 7]; d["density"]["alpha"] = 5
+json.dump(d, open(sys.argv[2], "w"))
+PY
+"$tfgen" sos "$tmp/d7.json" --out "$tmp/d7" >"$tmp/d7.txt" 2>"$tmp/d7.err"; rc=$?
+if [ $rc -eq 3 ] && grep -q "^certificate: numerical only: pivot 6 is negative" "$tmp/d7.txt" \
+   && grep -q "^tfgen: not established: no exact certificate for the emitted controller (numerical only: pivot 6" "$tmp/d7.err" \
+   && grep -q '"certified": "numerical"' "$tmp/d7/ex6_4.json"; then ok "degrees 1..7: numerical only, exit 3, manifest numerical"
+else bad "degrees 1..7: rc=$rc $(tail -2 "$tmp/d7.txt") $(cat "$tmp/d7.err")"; fi
+verdict 3 "certificate rejected: a Gram matrix is not positive semidefinite: pivot 6" sos --certificate "$tmp/d7/ex6_4.certificate.json"
+
+# --- --check: refuted next to the origin, exactly; bad input ---
+"$tfgen" sos "$ex/ex6_4.json" --check "u=-1.22*x1 - 0.57*x2 - 0.129*x2^3" >"$tmp/chk.txt" 2>"$tmp/chk.err"; rc=$?
+if [ $rc -eq 1 ] && grep -q "^counterexample: x1=0, x2=0.1, G=-7.1e-05 (exactly -71/1000000); the degree-2 part of G is negative" "$tmp/chk.txt" \
+   && grep -q "^tfgen: refuted: G < 0 at x1=0, x2=0.1" "$tmp/chk.err"; then ok "thesis 6.4 controller refuted next to 0: $(head -c 80 "$tmp/chk.txt")"
+else bad "check thesis: rc=$rc $(cat "$tmp/chk.txt" "$tmp/chk.err")"; fi
+# G(0, x2) = x2^2 (129 x2^2 - 2)/100 for this controller, recomputed in SymPy from (6.18)
+$py - <<'PY' && ok "SymPy: G(0, 1/10) = -71/1000000, G(0, x2) = x2^2 (129 x2^2 - 2)/100" || bad "SymPy G of the thesis 6.4 controller"
+import sympy as sp
+x1, x2 = sp.symbols("x1 x2"); X = [x1, x2]
+c = -sp.Rational("1.22") * x1 - sp.Rational("0.57") * x2 - sp.Rational("0.129") * x2**3
+b = 3*x1**2 + 2*x1*x2 + 2*x2**2; F = [x2 - x1**3 + x1**2, c]
+G = sp.expand(b * sum(sp.diff(F[i], X[i]) for i in range(2)) - 4 * sum(sp.diff(b, X[i]) * F[i] for i in range(2)))
+assert sp.expand(G.subs(x1, 0) - x2**2 * (129 * x2**2 - 2) / 100) == 0
+assert G.subs({x1: 0, x2: sp.Rational(1, 10)}) == sp.Rational(-71, 1000000)
+PY
+verdict 2 "^tfgen: error: --check: needs \"INPUT=EXPR\"" sos "$ex/ex6_4.json" --check "" --out "$tmp/empty"
+[ ! -e "$tmp/empty" ] && ok "--check '': nothing written" || bad "--check '' wrote $tmp/empty"
+
+# --- analyze: certified 0; not established 3 (P >= 0 not certified, or integrability fails); a not positive: 2 ---
+verdict 0 "^P >= 0: certified" analyze "$ex/ex6_2.json"
+sed 's/"alpha": 2/"alpha": 1/' "$ex/ex6_2.json" >"$tmp/a1.json"
+verdict 3 "^tfgen: not established: the integrability condition of spec 3.3 fails: alpha\*2 = 2 <= D - 1 \+ n = 3" analyze "$tmp/a1.json"
+sed 's/"alpha": 2/"alpha": 3/' "$ex/ex6_2.json" >"$tmp/a3.json"
+verdict 3 "^tfgen: not established: P >= 0 is not certified" analyze "$tmp/a3.json"
+sed 's/"a": "1"/"a": "x1"/' "$ex/ex6_2.json" >"$tmp/ax.json"
+verdict 2 "^tfgen: error: density.a: a\(0\) must be > 0" analyze "$tmp/ax.json"
+
+echo "$fails failure(s)"
+[ $fails -eq 0 ]
