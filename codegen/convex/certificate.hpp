@@ -86,7 +86,5 @@ struct CheckResult {
 // does not parse); ok = false with why for one that parses but proves nothing.
 CheckResult check_certificate(const nlohmann::ordered_json& cert);
 
-// The box the certificate proves contains the problem's box.
-bool covers(const CheckResult& r, const Problem& pr);
 
 }  // namespace tfgen::convex

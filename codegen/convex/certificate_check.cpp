@@ -245,14 +245,4 @@ CheckResult check_certificate(const J& cert) {
   return r;
 }
 
-bool covers(const CheckResult& r, const Problem& pr) {
-  if (!r.ok || r.parameters.size() != pr.q()) return false;
-  for (std::size_t i = 0; i < pr.q(); ++i) {
-    if (r.parameters[i] != pr.parameters[i].name) return false;
-    if (r.lo[i].set && r.lo[i].v > pr.parameters[i].lo) return false;
-    if (r.hi[i].set && r.hi[i].v < pr.parameters[i].hi) return false;
-  }
-  return true;
-}
-
 }  // namespace tfgen::convex
