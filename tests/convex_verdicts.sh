@@ -124,6 +124,10 @@ if [ $rc -eq 3 ] && grep -q "^certificate: numerical only: pivot 6 is negative" 
    && grep -q '"certified": "numerical"' "$tmp/d7/ex6_4.json"; then ok "degrees 1..7: numerical only, exit 3, manifest numerical"
 else bad "degrees 1..7: rc=$rc $(tail -2 "$tmp/d7.txt") $(cat "$tmp/d7.err")"; fi
 verdict 3 "certificate rejected: a Gram matrix is not positive semidefinite: pivot 6" sos --certificate "$tmp/d7/ex6_4.certificate.json"
+# --check of that controller: no exact certificate, no point with G < 0: not established, saying what was tried
+u7=$($py -c "import json;print(json.load(open('$tmp/d7/ex6_4.certificate.json'))['c'][0])")
+verdict 3 "^tfgen: not established: no certificate \(the Gram search .*pivot 6 is negative\) and no counterexample: the degree-2 part of G sampled .* G >= 0 at each$" \
+  sos "$tmp/d7.json" --check "u=$u7"
 
 # --- --check: refuted next to the origin, exactly; bad input ---
 "$tfgen" sos "$ex/ex6_4.json" --check "u=-1.22*x1 - 0.57*x2 - 0.129*x2^3" >"$tmp/chk.txt" 2>"$tmp/chk.err"; rc=$?

@@ -2,12 +2,8 @@
 
 #include <cln/integer.h>
 #include <cln/rational.h>
-#include <fmt/format.h>
 
-#include <cmath>
-#include <functional>
 #include <map>
-#include <sstream>
 
 namespace tfgen::convex {
 

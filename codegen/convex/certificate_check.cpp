@@ -83,7 +83,9 @@ Parsed parse(const J& cert) {
     if (!gi.is_array() || gi.size() != m) throw InputError(fmt::format("g[{}]: must be a list of {}", i, m));
     for (std::size_t k = 0; k < m; ++k) c.d.g[i].push_back(c.expr(gi[k], fmt::format("g[{}][{}]", i, k)));
   }
-  for (const char* k : {"h", "b", "a"}) (k[0] == 'h' ? c.d.h : k[0] == 'b' ? c.d.b : c.d.a) = c.expr(at(cert, k, ""), k);
+  c.d.h = c.expr(at(cert, "h", ""), "h");
+  c.d.b = c.expr(at(cert, "b", ""), "b");
+  c.d.a = c.expr(at(cert, "a", ""), "a");
   c.d.alpha = rational_ex(c.expr(at(cert, "alpha", ""), "alpha"), "alpha");
   const J& cs = array_at(cert, "c", m);
   for (std::size_t k = 0; k < m; ++k) c.c.push_back(c.expr(cs[k], fmt::format("c[{}]", k)));
@@ -235,9 +237,8 @@ CheckResult check_certificate(const J& cert) {
       if (!is_rational_polynomial(c.d.g[i][k], c.d.xp)) throw InputError(fmt::format("g[{}][{}]: must be a polynomial", i, k));
   for (std::size_t i = 0; i < c.x.size(); ++i)
     if (!is_rational_polynomial(c.d.f[i], c.d.xp)) throw InputError(fmt::format("f[{}]: must be a polynomial", i));
-  for (const char* k : {"h", "b", "a"})
-    if (!is_rational_polynomial(k[0] == 'h' ? c.d.h : k[0] == 'b' ? c.d.b : c.d.a, c.d.xp))
-      throw InputError(std::string(k) + ": must be a polynomial");
+  for (const auto& [key, e] : {std::pair<const char*, GiNaC::ex>{"h", c.d.h}, {"b", c.d.b}, {"a", c.d.a}})
+    if (!is_rational_polynomial(e, c.d.xp)) throw InputError(std::string(key) + ": must be a polynomial");
   r.problem = canonical_form(c.d);
   r.why = checked(cert, c, r);
   r.ok = r.why.empty();

@@ -186,6 +186,7 @@ ControllerCode density_code(const Problem& pr, const Synthesis& s, const nlohman
                                {"margin_interior", s.margin}, {"margin_rounded", s.margin_fixed},
                                {"l1_optimum", s.l1}};
   if (exact) c.manifest["certificate"]["proved"] = proved;  // the checker's claim, with the parameter box
+  c.manifest["certificate"]["problem_hash"] = cert.at("problem_hash");
   if (!s.mult.empty()) c.manifest["certificate"]["multipliers"] = {{"degree", pr.density->multiplier_degree}, {"count", s.mult.size()}};
   c.manifest["solver"] = {{"name", "CSDP"}, {"size", s.sizes}};
   return c;
