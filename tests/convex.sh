@@ -16,24 +16,27 @@ bad() { echo "FAIL: $*"; fails=$((fails+1)); }
 if "$tfgen" lmi "$src/examples/convex/pendulum.json" --out "$tmp/p" >"$tmp/lmi.txt" 2>&1 && grep -q "exact LDL^T: holds" "$tmp/lmi.txt"; then ok "lmi pendulum"; else bad "lmi pendulum: $(cat "$tmp/lmi.txt")"; fi
 if "$tfgen" lmi "$src/examples/convex/pendulum.json" --decay 1 --out "$tmp/p1" >"$tmp/lmi1.txt" 2>&1 && grep -q "exact LDL^T: holds" "$tmp/lmi1.txt"; then ok "lmi pendulum --decay 1"; else bad "lmi decay: $(cat "$tmp/lmi1.txt")"; fi
 # eigenvalues of A+BK left of -1, recomputed from the printed A, B and the manifest's K
-$py - "$tmp/lmi1.txt" "$tmp/p1/pendulum.json" <<'PY' && ok "decay: eig(A+BK) < -1 (numpy)" || bad "decay eigenvalues"
-import json, re, sys, numpy as np
+$py - "$tmp/lmi1.txt" "$tmp/p1/pendulum.json" <<'PY' && ok "decay: eig(A+BK) < -1 (SymPy, roots of the characteristic polynomial)" || bad "decay eigenvalues"
+import json, re, sys, sympy as sp
 txt = open(sys.argv[1]).read().splitlines()
 def mat(tag, rows):
     i = next(k for k, l in enumerate(txt) if l.startswith(tag))
-    return np.array([[float(v) for v in re.findall(r"[-0-9.e+]+", l.split("[")[1])] for l in txt[i:i+rows]])
+    return sp.Matrix([[sp.Rational(v) for v in re.findall(r"[-0-9.e+]+", l.split("[")[1])] for l in txt[i:i+rows]])
 A, B = mat("A =", 4), mat("B =", 4)
-K = np.array(json.load(open(sys.argv[2]))["controller"]["K"])
-ev = np.linalg.eigvals(A + B @ K)
-sys.exit(0 if max(ev.real) < -1 else 1)
+K = sp.Matrix([[sp.Rational(v) for v in row] for row in json.load(open(sys.argv[2]))["controller"]["K"]])
+s = sp.symbols("s")
+ev = sp.Poly((A + B * K).charpoly(s).as_expr(), s).nroots(n=30, maxsteps=200)
+sys.exit(0 if max(sp.re(e) for e in ev) < -1 else 1)
 PY
 
 # A gain bound: ||K|| <= 100, recomputed here from the manifest's K; an impossible one: not established (exit 3), nothing written.
 if "$tfgen" lmi "$src/examples/convex/pendulum.json" --gain-bound 100 --out "$tmp/pg" >"$tmp/lmig.txt" 2>&1 && grep -q "exact LDL^T: holds" "$tmp/lmig.txt"; then ok "lmi pendulum --gain-bound 100"; else bad "lmi gain bound: $(cat "$tmp/lmig.txt")"; fi
-$py - "$tmp/pg/pendulum.json" <<'PY' && ok "gain bound: ||K|| <= 100 (numpy)" || bad "gain bound: ||K||"
-import json, sys, numpy as np
-K = np.array(json.load(open(sys.argv[1]))["controller"]["K"])
-sys.exit(0 if np.linalg.norm(K, 2) <= 100 else 1)
+$py - "$tmp/pg/pendulum.json" <<'PY' && ok "gain bound: ||K|| <= 100 (SymPy: the largest eigenvalue of K K' <= 100^2)" || bad "gain bound: ||K||"
+import json, sys, sympy as sp
+K = sp.Matrix([[sp.Rational(v) for v in row] for row in json.load(open(sys.argv[1]))["controller"]["K"]])
+s = sp.symbols("s")
+ev = sp.Poly((K * K.T).charpoly(s).as_expr(), s).nroots(n=30)
+sys.exit(0 if max(sp.re(e) for e in ev) <= 100**2 else 1)
 PY
 "$tfgen" lmi "$src/examples/convex/pendulum.json" --gain-bound 1 --out "$tmp/pg1" >"$tmp/lmig1.txt" 2>&1; rc=$?
 if [ $rc -eq 3 ] && grep -q "^tfgen: not established: .*no state feedback with decay rate 0 and ||K|| <= 1" "$tmp/lmig1.txt" && [ ! -e "$tmp/pg1" ]; then ok "lmi --gain-bound 1: not established, exit 3"; else bad "lmi --gain-bound 1: rc=$rc $(cat "$tmp/lmig1.txt")"; fi
