@@ -181,7 +181,7 @@ if g++ -std=c++17 -O0 "$src/tests/convex_expr_eq.cpp" $(pkg-config --cflags --li
   sed 's/"alpha": 2/"alpha": 3/' "$src/examples/convex/ex6_2.json" >"$tmp/a3.json"
   "$tfgen" analyze "$tmp/a3.json" --format json >"$tmp/a3out.json"; rc=$?
   got=$($py -c "import json;print(json.load(open('$tmp/a3out.json'))['divergence'])" 2>/dev/null)
-  if [ $rc -eq 3 ] && "$tmp/expr_eq" "$got" "(8 - 2*x1)*(x1^2+x2^2)^(-3)" x1 x2 >/dev/null && grep -q '"P_nonnegative": "none"' "$tmp/a3out.json"; then ok "ex6_2, alpha 3: div = (8 - 2 x1)|x|^-6, P >= 0 not certified: not established (rc=3)"; else bad "ex6_2 alpha 3: rc=$rc $got"; fi
+  if [ $rc -eq 1 ] && "$tmp/expr_eq" "$got" "(8 - 2*x1)*(x1^2+x2^2)^(-3)" x1 x2 >/dev/null && grep -q '"P_nonnegative": "none"' "$tmp/a3out.json"; then ok "ex6_2, alpha 3: div = (8 - 2 x1)|x|^-6, P >= 0 not certified, refuted by a point (rc=1)"; else bad "ex6_2 alpha 3: rc=$rc $got"; fi
   # the comparison can fail: 6.2's divergence is not 6.3's
   if "$tmp/expr_eq" "$($py -c "import json;print(json.load(open('$tmp/an6_2.json'))['divergence'])")" "16*x2^2*(x1^2+x2^2)^(-3)" x1 x2 >/dev/null; then bad "expr_eq accepts a wrong divergence"; else ok "expr_eq rejects 6.2 against 6.3's divergence"; fi
   "$tfgen" analyze "$src/examples/convex/ex6_2.json" | grep -q "^P factored = 4\*(x2^2 + x1^2)$" && ok "ex6_2 P factored = 4*(x2^2 + x1^2)" || bad "ex6_2 factored"

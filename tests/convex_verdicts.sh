@@ -151,8 +151,20 @@ verdict 2 "^tfgen: error: --check: needs \"INPUT=EXPR\"" sos "$ex/ex6_4.json" --
 verdict 0 "^P >= 0: certified" analyze "$ex/ex6_2.json"
 sed 's/"alpha": 2/"alpha": 1/' "$ex/ex6_2.json" >"$tmp/a1.json"
 verdict 3 "^tfgen: not established: the integrability condition of spec 3.3 fails: alpha\*2 = 2 <= D - 1 \+ n = 3" analyze "$tmp/a1.json"
+# alpha 3: div(rho f) = (8 - 2 x1)/|x|^6 < 0 for x1 > 4: refuted at a rational point, P checked here in SymPy
 sed 's/"alpha": 2/"alpha": 3/' "$ex/ex6_2.json" >"$tmp/a3.json"
-verdict 3 "^tfgen: not established: P >= 0 is not certified" analyze "$tmp/a3.json"
+verdict 1 "^tfgen: refuted: P < 0 at x1=.*, x2=.*, exactly -[0-9/]+ \(a rational point" analyze "$tmp/a3.json"
+$py - "$tmp/err" <<'PY' && ok "SymPy: P(x) = b div f - 3 grad b . f at the point is the printed negative value" || bad "analyze counterexample not confirmed"
+import re, sys, sympy as sp
+t = open(sys.argv[1]).read()
+x1, x2 = sp.symbols("x1 x2"); X = [x1, x2]
+f = [-2*x1 + x1**2 - x2**2, -2*x2 + 2*x1*x2]; b = x1**2 + x2**2
+P = b * sum(sp.diff(f[i], X[i]) for i in range(2)) - 3 * sum(sp.diff(b, X[i]) * f[i] for i in range(2))
+pt = {k: sp.Rational(v) for k, v in re.findall(r"(x1|x2)=(-?[0-9.e+-]+)", t)}
+v = sp.Rational(re.search(r"exactly (-?[0-9/]+)", t).group(1))
+assert P.subs({x1: pt["x1"], x2: pt["x2"]}) == v < 0, (pt, v)
+PY
+verdict 1 "^counterexample: x1=.*P=-" analyze "$tmp/a3.json"
 sed 's/"a": "1"/"a": "x1"/' "$ex/ex6_2.json" >"$tmp/ax.json"
 verdict 2 "^tfgen: error: density.a: a\(0\) must be > 0" analyze "$tmp/ax.json"
 

@@ -165,7 +165,7 @@ int run_analyze(int argc, char** argv) {
   if (format == "json") print_json(pr, an, integ, holds);
   else print_text(pr, an, integ, holds);
   if (!holds) throw NotEstablished("the integrability condition of spec 3.3 fails: " + integ);
-  if (!an.certified) throw NotEstablished("P >= 0 is not certified: " + an.why);
+  if (!an.certified) refute_or_not_established(pr, terms_of(an.P, pr.x), "P", "P >= 0: " + an.why, format != "json");
   return 0;
 }
 

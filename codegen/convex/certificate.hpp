@@ -86,5 +86,13 @@ struct CheckResult {
 // does not parse); ok = false with why for one that parses but proves nothing.
 CheckResult check_certificate(const nlohmann::ordered_json& cert);
 
+// Spec 3.5, where no certificate was found (`why`): a rational point with
+// NAME < 0 exactly, searched next to the origin (the lowest-degree part of G
+// in x) and then on spheres of radius 1e-3 .. 10 (check.cpp), printed
+// "counterexample: ..." (unless !print_point: stdout is JSON) and thrown as
+// Refuted; else NotEstablished saying what was tried.
+[[noreturn]] void refute_or_not_established(const Problem& pr, const Terms& G, const std::string& name, const std::string& why,
+                                            bool print_point = true);
+
 
 }  // namespace tfgen::convex

@@ -227,6 +227,11 @@ int run_check_with(const Problem& pr, const std::string& text) {
                 pr.q() ? "7.7" : "6.18", pr.q() ? " + sum s_j c_j" : "", margin);
     return 0;
   }
+  refute_or_not_established(pr, G, "G", why);
+}
+
+void refute_or_not_established(const Problem& pr, const Terms& G, const std::string& name, const std::string& why,
+                               bool print_point) {
   std::vector<Rational> at;
   Rational value;
   int L = 0;
@@ -235,14 +240,17 @@ int run_check_with(const Problem& pr, const std::string& text) {
     const auto names = pr.xp_names();
     std::string s;
     for (std::size_t k = 0; k < at.size(); ++k) s += fmt::format("{}={:.6g}, ", names[k], cln::double_approx(at[k]));
-    std::printf("counterexample: %sG=%.6g (exactly %s)%s\n", s.c_str(), cln::double_approx(value), rat_str(value).c_str(),
-                near ? fmt::format("; the degree-{} part of G is negative in this direction, so G < 0 arbitrarily close to 0", L).c_str() : "");
-    throw Refuted(fmt::format("G < 0 at {}exactly {} (a rational point, G evaluated in rationals)", s, rat_str(value)));
+    if (print_point)
+      std::printf("counterexample: %s%s=%.6g (exactly %s)%s\n", s.c_str(), name.c_str(), cln::double_approx(value),
+                rat_str(value).c_str(),
+                near ? fmt::format("; the degree-{} part of {} is negative in this direction, so {} < 0 arbitrarily close to 0",
+                                   L, name, name).c_str() : "");
+    throw Refuted(fmt::format("{} < 0 at {}exactly {} (a rational point, {} evaluated in rationals)", name, s, rat_str(value), name));
   }
-  throw NotEstablished(fmt::format("no certificate ({}) and no counterexample: the degree-{} part of G sampled in 4000 seeded "
-                                   "directions and the axes next to 0, G/|x|^(2 d_lo) at 20000 points on spheres of radius "
-                                   "1e-3 .. 10, G >= 0 at each",
-                                   why, L));
+  throw NotEstablished(fmt::format("no certificate ({}) and no counterexample: the degree-{} part of {} sampled in 4000 seeded "
+                                   "directions and the axes next to 0, {}/|x|^(2 d_lo) at 20000 points on spheres of radius "
+                                   "1e-3 .. 10, {} >= 0 at each",
+                                   why, L, name, name, name));
 }
 
 }  // namespace tfgen::convex
