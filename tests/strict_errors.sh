@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # tfgen strict on bad input: one line on stderr that starts "tfgen: error:"
-# and names the problem, exit status 2, nothing on stdout, nothing written.
+# and names the problem, exit status 2, nothing on stdout, nothing written,
+# and no library text (GiNaC's).
 set -u
 tfgen=$1; root=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -14,7 +15,8 @@ expect() {
   "$tfgen" strict "$tmp/$name.json" --out "$tmp/out_$name" "$@" > "$tmp/stdout" 2> "$tmp/stderr"
   local rc=$? lines; lines=$(wc -l < "$tmp/stderr")
   if [ $rc -ne 2 ] || [ "$lines" -ne 1 ] || [ -s "$tmp/stdout" ] || [ -e "$tmp/out_$name" ] ||
-     ! grep -q '^tfgen: error: ' "$tmp/stderr" || ! grep -q -- "$pattern" "$tmp/stderr"; then
+     ! grep -q '^tfgen: error: ' "$tmp/stderr" || ! grep -q -- "$pattern" "$tmp/stderr" ||
+     grep -q 'eval()\|GiNaC\|::' "$tmp/stderr"; then
     echo "FAIL $name: exit $rc, $lines line(s): $(cat "$tmp/stderr")"; fails=$((fails+1))
   else
     echo "ok   $name: $(cat "$tmp/stderr")"
@@ -26,7 +28,18 @@ expect not_strict_f 'f\[1\]: uses x2, but the equation of x1' "{$good, \"f\": [\
 expect beta_zero 'beta: is identically zero' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"0\"}"
 expect beta_zero_normal 'beta: is identically zero' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"x1*(x2 + 1) - x1*x2 - x1\"}"
 expect beta_at_origin 'beta: vanishes at x = 0' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"x1^2 + sin(x2)\"}"
-expect beta_log_origin 'beta: cannot be evaluated at x = 0' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"log(x1)\"}"
+expect beta_log_origin "beta: 'log(x1)' is not defined at x = 0 (log of 0: x1 = 0)" "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"log(x1)\"}"
+# f, phi, beta defined and smooth at x = 0 (the design differentiates them; spec section 1).
+expect phi_pole "phi\[1\]\[1\]: '1/x1' is not defined at x = 0 (division by zero: x1 = 0)" "{$good, \"phi\": [[\"1/x1\"], [\"0\"]]}"
+expect phi_log "phi\[1\]\[1\]: 'log(x1)' is not defined at x = 0 (log of 0: x1 = 0)" "{$good, \"phi\": [[\"log(x1)\"], [\"0\"]]}"
+expect phi_sqrt "phi\[1\]\[1\]: 'sqrt(x1)' is not smooth at x = 0 (sqrt at 0: x1 = 0, not differentiable" "{$good, \"phi\": [[\"sqrt(x1)\"], [\"0\"]]}"
+expect phi_sinc "phi\[1\]\[1\]: 'sin(x1)/x1' is undefined at x = 0 as written (0/0: x1 = 0.*write it as a series or a polynomial" "{$good, \"phi\": [[\"sin(x1)/x1\"], [\"0\"]]}"
+expect phi_cbrt "phi\[2\]\[1\]: 'x1\^(1/3)' is not smooth at x = 0 (\^(1/3) at 0" "{$good, \"phi\": [[\"x1\"], [\"x1^(1/3)\"]]}"
+expect phi_log_negative "phi\[1\]\[1\]: 'log(x1 - 1)' is not defined at x = 0 (log of a negative number" "{$good, \"phi\": [[\"log(x1 - 1)\"], [\"0\"]]}"
+expect f_pole_inner "f\[2\]: 'x2/(x1 + x2)' is undefined at x = 0 as written (0/0" "{$good, \"f\": [\"0\", \"x2/(x1 + x2)\"], \"phi\": [[\"x1\"], [\"0\"]]}"
+expect beta_pole "beta: '1 + 1/sin(x2)' is not defined at x = 0 (division by zero: sin(x2) = 0)" "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"1 + 1/sin(x2)\"}"
+expect literal_division "phi\[1\]\[1\]: 'x1 + 1/0' is not defined (a division by zero)" "{$good, \"phi\": [[\"x1 + 1/0\"], [\"0\"]]}"
+expect literal_log0 "phi\[1\]\[1\]: 'log(0)\*x1' is not defined (a pole" "{$good, \"phi\": [[\"log(0)*x1\"], [\"0\"]]}"
 expect undeclared "phi\\[1\\]\\[1\\]: undeclared symbol 'q' in 'q\\*x1'" "{$good, \"phi\": [[\"q*x1\"], [\"0\"]]}"
 expect theta_in_f "f\[2\]: uses t: theta enters the plant only through phi' theta" "{$good, \"f\": [\"0\", \"t*x2\"], \"phi\": [[\"x1\"], [\"0\"]]}"
 expect unsupported 'phi\[2\]\[1\]: abs(x1).*unsupported function' "{$good, \"phi\": [[\"x1\"], [\"abs(x1)\"]]}"
@@ -58,6 +71,10 @@ if [ $rc -ne 2 ] || ! grep -q "^tfgen: error: cannot read problem file" "$tmp/st
   echo "FAIL missing file: exit $rc: $(cat "$tmp/stderr")"; fails=$((fails+1))
 else echo "ok   missing file: $(cat "$tmp/stderr")"; fi
 
+# Smooth at 0 written so: accepted (the series of sin(x1)/x1, functions of positive arguments).
+printf '%s' "{$good, \"f\": [\"0\", \"log(2 + x1) + sqrt(1 + x2^2)\"], \"phi\": [[\"1 - x1^2/6 + x1^4/120\"], [\"(1 + x1^2)^(1/3)\"]], \"beta\": \"1/(1 + x1^2)\"}" > "$tmp/smooth.json"
+"$tfgen" strict "$tmp/smooth.json" --out "$tmp/out_smooth" > /dev/null 2> "$tmp/stderr" && [ -s "$tmp/out_smooth/bad.hpp" ] \
+  && echo "ok   smooth at 0: accepted" || { echo "FAIL smooth at 0 refused: $(cat "$tmp/stderr")"; fails=$((fails+1)); }
 # And the examples are accepted (the checks above are not simply refusing everything).
 for f in "$root"/examples/strict/*.json; do
   "$tfgen" strict "$f" --plant --out "$tmp/good" > /dev/null 2>&1 || { echo "FAIL: $f refused"; fails=$((fails+1)); }

@@ -6,7 +6,7 @@ set(TFGEN_STRICT_TEMPLATES
   ${PROJECT_SOURCE_DIR}/templates/strict.hpp.in ${PROJECT_SOURCE_DIR}/templates/strict.h.in
   ${PROJECT_SOURCE_DIR}/templates/strict_step.hpp.in ${PROJECT_SOURCE_DIR}/templates/strict_step.h.in
   ${PROJECT_SOURCE_DIR}/templates/strict_plant.hpp.in)
-add_library(tfgen_strict STATIC problem.cpp design.cpp generate.cpp step.cpp plant.cpp cli.cpp)
+add_library(tfgen_strict STATIC problem.cpp smooth.cpp design.cpp generate.cpp step.cpp plant.cpp cli.cpp)
 tfgen_embed_templates(tfgen_strict "strict/templates.hpp" strict_template_text ${TFGEN_STRICT_TEMPLATES}
   ${PROJECT_SOURCE_DIR}/templates/jacobian.hpp.in ${PROJECT_SOURCE_DIR}/templates/jacobian.h.in)
 set_property(GLOBAL APPEND PROPERTY TFGEN_TEMPLATE_FILES ${TFGEN_STRICT_TEMPLATES})

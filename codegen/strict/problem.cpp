@@ -4,6 +4,7 @@
 #include "emit/from_ginac.hpp"
 #include "emit/problem_file.hpp"
 #include "emit/numbers.hpp"
+#include "strict/smooth.hpp"
 
 #include <cln/rational_io.h>
 #include <fmt/format.h>
@@ -17,12 +18,6 @@ namespace tfgen::strict {
 namespace {
 
 using nlohmann::ordered_json;
-
-std::string text(const GiNaC::ex& e) {
-  std::ostringstream s;
-  s << e;
-  return s.str();
-}
 
 // Decimal literals ("9.81", "1e-3") as exact rationals "(981/100)": GiNaC
 // would read them as floating-point numbers. Identifiers are left alone.
@@ -79,6 +74,9 @@ struct Reader {
       e = reader(exact_decimals(t, key));
     } catch (const InputError&) {
       throw;
+    } catch (const std::domain_error& ex) {  // GiNaC evaluates as it reads: 1/0, log(0) (pole_error)
+      const bool division = std::string(ex.what()).find("division by zero") != std::string::npos;
+      throw InputError(key + ": '" + t + "' is not defined (" + (division ? "a division by zero" : "a pole, e.g. log(0)") + ")");
     } catch (const std::exception& ex) {
       std::string why = ex.what();
       if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
@@ -87,7 +85,8 @@ struct Reader {
         const std::string sym = why.substr(q + 8, why.find('"', q + 8) - q - 8);
         throw InputError(key + ": undeclared symbol '" + sym + "' in '" + t + "' (" + declared + ")");
       }
-      throw InputError(key + ": cannot parse '" + t + "' (" + why + "; " + declared + ")");
+      throw InputError(key + ": cannot parse '" + t + "' (an expression over the states: numbers, + - * / ^, "
+                       "sin cos exp log tanh sqrt; " + declared + ")");
     }
     for (const auto& s : pr.th)
       if (e.has(s))
@@ -161,23 +160,12 @@ void read_f_phi(const ordered_json& j, Problem& pr, const Reader& rd) {
   pr.raw["f"] = f;
 }
 
-// beta: not identically zero, and nonzero at x = 0 (spec section 1: beta != 0 everywhere).
+// beta: not identically zero (nonzero and smooth at x = 0: check_smooth, smooth.hpp).
 void read_beta(const ordered_json& j, Problem& pr, const Reader& rd) {
   const ordered_json b = j.contains("beta") ? j.at("beta") : ordered_json("1");
   pr.beta = rd.parse(b, "beta");
   pr.raw["beta"] = b;
   if (GiNaC::normal(pr.beta).is_zero()) throw InputError("beta: is identically zero (u would not enter the plant)");
-  GiNaC::exmap zero;
-  for (const auto& s : pr.x) zero[s] = 0;
-  GiNaC::ex at0;
-  try {
-    at0 = GiNaC::normal(pr.beta.subs(zero));
-  } catch (const std::exception& e) {
-    throw InputError(std::string("beta: cannot be evaluated at x = 0 (") + e.what() + ")");
-  }
-  if (at0.is_zero()) throw InputError("beta: vanishes at x = 0 (beta(x) must be nonzero everywhere)");
-  if (!GiNaC::is_a<GiNaC::numeric>(at0.evalf()))
-    throw InputError("beta: cannot be evaluated at x = 0 (" + text(at0) + ")");
 }
 
 }  // namespace
@@ -221,6 +209,7 @@ Problem parse_problem(const ordered_json& j) {
   for (const auto& s : pr.theta) pr.th.emplace_back(s), rd.table[s] = pr.th.back();
   read_f_phi(j, pr, rd);
   read_beta(j, pr, rd);
+  check_smooth(pr, origin(pr));  // spec section 1: smooth, beta != 0
   return pr;
 }
 
