@@ -22,7 +22,7 @@ s = json.load(open(f)); t = s['tracking']; l = s['lyapunov']; r = s['run']
 e = t['max_abs_e_after_transient']
 print(f"| {name} | {law} | {s['status']} | {r['t_reached']:.5g} | {r['evaluations']} | {r['wall_seconds']:.2f} | "
       f"{'—' if e is None else f'{e:.2g}'} | {t['final_abs_e']:.2g} | {l['V0']:.3g} → {l['V_end']:.2g} | "
-      f"{'yes' if l['non_increasing'] else 'no'} | {l['max_identity_error']:.1g} | {s['theta_hat']['max_abs']:.3g} |")
+      f"{'yes' if l['non_increasing'] else 'no'} | {l['identity']['error']:.1g} | {s['theta_hat']['max_abs']:.3g} |")
 PY
 }
 echo "| example | law | status | t reached [s] | evaluations of x' | wall [s] | max \|e\| after 20 s | final \|e\| | V(0) → V(end) | V non-increasing | max \|V − V(0) + Q\| | max \|θ̂\| |"

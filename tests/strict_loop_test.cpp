@@ -83,6 +83,9 @@ TEST_CASE("strict loop n = 1: x' and V by hand, V(t) − V(0) = −∫ c z² alo
   CHECK(st.status == Status::Completed);
   CHECK(st.V_non_increasing);
   CHECK(st.max_identity_error < 1e-7 * st.V0);
+  CHECK(st.identity_holds);  // within the tolerance derived from the integrator's (identity.hpp)
+  CHECK(st.max_identity_error <= st.identity_tolerance);
+  CHECK(st.identity_tolerance < 1e-5 * st.V0);
   CHECK(st.max_e_after < 1e-3);
 }
 
@@ -95,6 +98,7 @@ TEST_CASE("strict loop n = 1: a broken controller is caught by V, the identity, 
   g_sign = 1;
   CHECK((st.status == Status::Diverged || !st.V_non_increasing));
   CHECK(st.max_identity_error > 1e-3);
+  CHECK(!st.identity_holds);
   if (st.status == Status::Diverged) CHECK(st.message.find("diverged at t = ") == 0);
 }
 

@@ -32,7 +32,8 @@ declare -A args=(
   [dc_motor]="--theta friction=0.5,load=0.2 --reference step:1,0.5 --t-end 40")
 good="s['status'] == 'completed' and s['run']['t_reached'] == s['settings']['t_end'] \
   and s['tracking']['max_abs_e_after_transient'] < 1e-3 and s['lyapunov']['non_increasing'] \
-  and s['lyapunov']['max_identity_error'] < 1e-6 * (1 + s['lyapunov']['V0']) and s['theta_hat']['max_abs'] < 100"
+  and s['lyapunov']['identity']['holds'] and s['lyapunov']['identity']['error'] <= s['lyapunov']['identity']['tolerance'] \
+  and s['lyapunov']['identity']['error'] < 1e-6 * (1 + s['lyapunov']['V0']) and s['theta_hat']['max_abs'] < 100"
 for e in kkk_x1sq pendulum dc_motor; do
   "$tfsim" strict "$ex/$e.json" --controller "$tmp/gen/$e/$e.hpp" ${args[$e]} --out "$tmp/run/$e" >"$tmp/out.txt" \
     && q "$tmp/run/$e/summary.json" "$good" \
@@ -76,8 +77,44 @@ $py -c "import json; d=json.load(open('$ex/kkk_x1sq.json')); d['name']='kkk_damp
 "$tfgen" strict "$tmp/kkk_damped.json" --out "$tmp/gen/damped" >/dev/null || bad "tfgen strict damped"
 "$tfsim" strict "$tmp/kkk_damped.json" --controller "$tmp/gen/damped/kkk_damped.hpp" ${args[kkk_x1sq]} --kappa 0.1 \
   --out "$tmp/run/damped" --quiet --no-plots \
-  && q "$tmp/run/damped/summary.json" "$good and s['settings']['kappa'] == [0.1] * 3 and '<=' in s['lyapunov']['identity']" \
+  && q "$tmp/run/damped/summary.json" "$good and s['settings']['kappa'] == [0.1] * 3 and '<=' in s['lyapunov']['identity']['equation']" \
   && ok "kkk_damped, kappa = 0.1: tracks, V non-increasing, V(t) - V(0) + Q <= 0" || bad "damped: $(brief "$tmp/run/damped/summary.json")"
+
+# The identity judged: a plant other than the designed one (f_1 = x1/10 in the true plant, the
+# controller designed for f_1 = 0) breaks V(t) - V(0) + Q(t) = 0: exit 1, holds false, outputs kept.
+$py -c "import json; d=json.load(open('$ex/kkk_x1sq.json')); d['f'][0]='x1/10'; json.dump(d, open('$tmp/kkk_other.json','w'))"
+"$tfgen" strict "$tmp/kkk_other.json" --plant --name kkk_other --out "$tmp/gen/other" >/dev/null || bad "tfgen strict kkk_other"
+for integ in auto rosenbrock; do
+  "$tfsim" strict "$ex/kkk_x1sq.json" --controller "$tmp/gen/kkk_x1sq/kkk_x1sq.hpp" --plant "$tmp/gen/other/kkk_other_plant.hpp" \
+    --theta theta1=2 --t-end 5 --integrator $integ --out "$tmp/other_$integ" --no-plots >"$tmp/out.txt"; rc=$?
+  [ $rc = 1 ] && grep -q "identity FAILS: error .* > tolerance" "$tmp/out.txt" && [ -s "$tmp/other_$integ/trajectory.csv" ] \
+    && q "$tmp/other_$integ/summary.json" "s['status'] == 'completed' and s['lyapunov']['identity']['holds'] is False \
+         and s['lyapunov']['identity']['error'] > 10 * s['lyapunov']['identity']['tolerance']" \
+    && ok "$integ, another plant: $(head -1 "$tmp/out.txt"), exit 1" || bad "$integ, another plant: rc $rc $(cat "$tmp/out.txt")"
+done
+# The designed plant with every integrator: the identity holds to the tolerance derived from its settings.
+for integ in adaptive rosenbrock rk4; do
+  "$tfsim" strict "$ex/pendulum.json" --controller "$tmp/gen/pendulum/pendulum.hpp" ${args[pendulum]/--t-end 40/--t-end 10} \
+    --integrator $integ --out "$tmp/integ_$integ" --no-plots --quiet \
+    && q "$tmp/integ_$integ/summary.json" "s['lyapunov']['identity']['holds'] and 0 < s['lyapunov']['identity']['tolerance'] < 1e-3" \
+    && ok "pendulum, $integ: identity $($py -c "import json; print(json.load(open('$tmp/integ_$integ/summary.json'))['lyapunov']['identity'])")" \
+    || bad "pendulum, $integ: $(brief "$tmp/integ_$integ/summary.json")"
+done
+
+# A failure at the first sample (t = 0): one line, exit 1, no crash, the summary written.
+while IFS='|' read -r want opts; do
+  [ -z "$opts" ] && continue
+  "$tfsim" strict "$ex/kkk_x1sq.json" --controller "$tmp/gen/kkk_x1sq/kkk_x1sq.hpp" --theta theta1=2 $opts \
+    --out "$tmp/t0" --quiet >"$tmp/so" 2>"$tmp/se"; rc=$?
+  [ $rc = 1 ] && [ "$(wc -l <"$tmp/se")" = 1 ] && grep -q "^tfsim strict: kkk_x1sq: diverged at t = 0 s: $want" "$tmp/se" \
+    && q "$tmp/t0/summary.json" "s['status'] == 'diverged' and s['run']['t_reached'] == 0 and s['lyapunov']['identity']['holds'] is None" \
+    && ok "failure at t = 0 ($opts): $(cat "$tmp/se")" || bad "failure at t = 0 ($opts): rc $rc $(cat "$tmp/se")"
+  rm -rf "$tmp/t0"
+done <<EOF
+.x1. = 2e+06 > 1e+06|--x0 2e6,0,0
+.theta1_hat. = 5 > 1|--bound 1 --theta-hat0 5
+.x3. = 1e+300 > 1e+06|--x0 0,0,1e300 --integrator rk4
+EOF
 
 # Deterministic: the same command twice, the same bytes (but the command line and the wall time).
 for k in 1 2; do
@@ -90,6 +127,9 @@ cmp -s "$tmp/det1/trajectory.csv" "$tmp/det2/trajectory.csv" \
 
 # Bad input: one line "tfsim strict: error: ...", exit 2, no OUT.
 k=$tmp/gen/kkk_x1sq/kkk_x1sq.hpp p=$tmp/gen/pendulum/pendulum.hpp
+$py -c "import json; d=json.load(open('$ex/kkk_x1sq.json')); d['name']='kkk_log'; d['phi'][0]=['log(1 + x1)']; json.dump(d, open('$tmp/kkk_log.json','w'))"
+"$tfgen" strict "$tmp/kkk_log.json" --out "$tmp/gen/log" >/dev/null || bad "tfgen strict kkk_log"
+l=$tmp/gen/log/kkk_log.hpp
 n=0
 while IFS='|' read -r want cmd; do
   [ -z "$cmd" ] && continue
@@ -125,6 +165,8 @@ integrator|$ex/kkk_x1sq.json --controller $k --theta theta1=2 --integrator euler
 not a finite number|$ex/kkk_x1sq.json --controller $k --theta theta1=x
 cannot read problem file|$tmp/nothere.json --controller $k --theta theta1=2
 plant|$ex/kkk_x1sq.json --controller $k --theta theta1=2 --plant $tmp/ref/pendulum/pendulum_plant.hpp
+--x0: phi\\[1\\]\\[1\\]: 'log(1 + x1)' is not defined at x(0) = (-1, 0, 0) (log of 0|$tmp/kkk_log.json --controller $l --theta theta1=2 --x0=-1,0,0
+--x0: phi\\[1\\]\\[1\\]: 'log(1 + x1)' is not defined at x(0) = (-2, 0, 0) (log of a negative|$tmp/kkk_log.json --controller $l --theta theta1=2 --x0=-2,0,0
 EOF
 
 echo "$fails failure(s)"

@@ -14,9 +14,12 @@
 #include "sim/progress.hpp"
 #include "strict/plant.hpp"
 #include "strict/problem.hpp"
+#include "strict/smooth.hpp"
 #include "strict_loop/record.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cln/dfloat.h>
+#include <cln/real.h>
 #include <fmt/format.h>
 
 #include <chrono>
@@ -105,6 +108,17 @@ std::vector<double> gamma_matrix(const std::vector<std::string>& items, int p) {
   return v;
 }
 
+// Spec section 1 at the initial state: f, phi, beta defined and smooth, beta != 0 (strict/smooth.hpp).
+void check_initial_state(const tfgen::strict::Problem& pr, const std::vector<double>& x0) {
+  tfgen::strict::Point at{{}, fmt::format("x(0) = ({})", fmt::join(x0, ", "))};
+  for (double v : x0) at.x.push_back(cln::rational(cln::cl_DF(v)));
+  try {
+    tfgen::strict::check_smooth(pr, at);
+  } catch (const InputError& e) {
+    throw BadInput(std::string("--x0: ") + e.what());
+  }
+}
+
 strict::Problem runtime_problem(const tfgen::strict::Problem& pr) {
   return {pr.name, pr.states, pr.theta, pr.damping};
 }
@@ -180,14 +194,23 @@ Controller load_generated(const tfgen::strict::PlantCode& pc, const Args& a) {
   return load((dir / (pc.name + ".hpp")).string(), a);
 }
 
+// "identity error 2e-07 <= tolerance 3e-03" or "identity FAILS: error 1.1 > tolerance 3e-03".
+std::string identity_text(const strict::RunStats& st) {
+  if (st.identity_holds) return fmt::format("identity error {:.2g} <= tolerance {:.2g}", st.max_identity_error, st.identity_tolerance);
+  return fmt::format("identity FAILS: error {:.2g} > tolerance {:.2g}", st.max_identity_error, st.identity_tolerance);
+}
+
 std::string print_line(const strict::RunStats& st, const std::string& name) {
   if (st.status != strict::Status::Completed) return fmt::format("{}: {}", name, st.message);
   return fmt::format("{}: completed to t = {:.6g} s in {} steps ({} evaluations): max |e| after t = {:.4g} s is {:.3g}, V {} "
-                     "({:.3g} -> {:.3g}, identity error {:.2g}), max |theta_hat| = {:.4g}",
+                     "({:.3g} -> {:.3g}), {}, max |theta_hat| = {:.4g}",
                      name, st.t_reached, st.steps, st.evaluations, st.transient, st.max_e_after,
                      st.V_non_increasing ? "non-increasing" : fmt::format("ROSE by {:.3g}", st.max_V_rise), st.V0,
-                     st.V_end, st.max_identity_error, st.max_theta_hat);
+                     st.V_end, identity_text(st), st.max_theta_hat);
 }
+
+// 0: completed and V(t) - V(0) + Q(t) = 0 held to its tolerance; 1 otherwise (the outputs are kept).
+bool passed(const strict::RunStats& st) { return st.status == strict::Status::Completed && st.identity_holds; }
 
 int run(const Args& a, const std::string& command) {
   tfgen::strict::Problem pr;
@@ -216,6 +239,7 @@ int run(const Args& a, const std::string& command) {
   info.x0 = a.x0.empty() ? std::vector<double>(static_cast<std::size_t>(n), 0.0) : values(a.x0, "--x0");
   if (static_cast<int>(info.x0.size()) != n)
     throw BadInput(fmt::format("--x0: {} values for the {} states ({})", info.x0.size(), n, fmt::join(pr.states, ", ")));
+  check_initial_state(pr, info.x0);
   info.theta_hat0 = by_name(a.theta_hat0, pr.theta, "--theta-hat0", false, true);
   strict::Reference ref(a.reference, n);
 
@@ -259,10 +283,10 @@ int run(const Args& a, const std::string& command) {
   if (!a.quiet) {
     std::printf("%s\n", print_line(st, pr.name).c_str());
     std::printf("wrote %s/trajectory.csv, summary.json%s\n", out.c_str(), figs.empty() ? "" : " and figures");
-  } else if (st.status != strict::Status::Completed) {
-    std::fprintf(stderr, "tfsim strict: %s\n", st.message.c_str());
+  } else if (!passed(st)) {
+    std::fprintf(stderr, "tfsim strict: %s\n", print_line(st, pr.name).c_str());
   }
-  return st.status == strict::Status::Completed ? 0 : 1;
+  return passed(st) ? 0 : 1;
 }
 
 }  // namespace

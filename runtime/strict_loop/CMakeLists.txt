@@ -5,6 +5,7 @@
 add_library(tfgen_strict_loop STATIC
   reference.cpp  # y_r ... y_r^(n): filtered step, sines, in closed form
   loop.cpp       # the loop X = (x, theta_hat, Q): plant, controller, V
+  identity.cpp   # the tolerance of V(t) - V(0) + Q(t) = 0 from the integrator's
   run.cpp        # one run: integration, finite escape, the statistics
   record.cpp     # trajectory.csv columns, summary.json
   figures.cpp)   # figures.gp and its PNGs

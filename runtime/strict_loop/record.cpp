@@ -58,6 +58,15 @@ ordered_json settings(const Loop& loop, const RunSettings& rs, const RunInfo& in
   return j;
 }
 
+// Spec section 3 along the run, judged against the integrator's tolerance (identity.hpp).
+ordered_json identity(const Problem& pb, const RunStats& st) {
+  const bool judged = !std::isnan(st.identity_tolerance);
+  return {{"equation", pb.damping ? "V(t) - V(0) + Q(t) <= 0" : "V(t) - V(0) + Q(t) = 0"},
+          {"error", judged ? ordered_json(st.max_identity_error) : ordered_json(nullptr)},
+          {"tolerance", number(st.identity_tolerance)},
+          {"holds", judged ? ordered_json(st.identity_holds) : ordered_json(nullptr)}};
+}
+
 }  // namespace
 
 ordered_json summary(const Loop& loop, const RunSettings& rs, const RunStats& st, const RunInfo& info) {
@@ -78,8 +87,7 @@ ordered_json summary(const Loop& loop, const RunSettings& rs, const RunStats& st
                    {"final_abs_e", number(st.final_e)}, {"max_abs_e", st.max_e}, {"max_abs_u", st.max_u}};
   j["lyapunov"] = {{"V0", number(st.V0)}, {"V_end", number(st.V_end)}, {"max_rise", st.max_V_rise},
                    {"non_increasing", st.V_non_increasing},
-                   {"identity", pb.damping ? "V(t) - V(0) + Q(t) <= 0" : "V(t) - V(0) + Q(t) = 0"},
-                   {"max_identity_error", st.max_identity_error}};
+                   {"identity", identity(pb, st)}};
   j["theta_hat"] = {{"max_abs", st.max_theta_hat}, {"end", named(pb.theta, st.theta_hat_end)}};
   return j;
 }

@@ -1,5 +1,7 @@
 #include "strict_loop/run.hpp"
 
+#include "strict_loop/identity.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -85,11 +87,13 @@ RunStats run(const Loop& loop, const std::vector<double>& x0, const std::vector<
   };
   opt.jacobian = [&](const double* x, double t, double* J, double* dfdt) { loop.jacobian(x, t, J, dfdt); };
   double V_prev = 0;
+  IdentityBound bound(loop, opt);
   const Visit visit = [&](const std::vector<double>& x, double t) {
     const Sample s = loop.observe(x.data(), t);
     const std::string what = beyond(loop, x.data(), rs.bound);
     if (!what.empty()) throw Escape{t, what + fmt::format(" > {:.3g}", rs.bound)};
     account(st, loop, t, x.data(), s, V_prev, rs);
+    bound.sample(t, x.data(), s.V, st.evaluations);
     if (sample) sample(t, x.data(), s);
     return true;
   };
@@ -109,6 +113,10 @@ RunStats run(const Loop& loop, const std::vector<double>& x0, const std::vector<
     st.status = Status::Diverged, st.escaped = true;
     st.t_reached = e.t;
     st.message = fmt::format("diverged at t = {:.6g} s: {}", e.t, e.what);
+  }
+  if (!std::isnan(st.V0)) {
+    st.identity_tolerance = bound.tolerance(st.integration.t_switch);
+    st.identity_holds = st.max_identity_error <= st.identity_tolerance;
   }
   return st;
 }

@@ -21,6 +21,7 @@ struct RunSettings {
   double v_tol = 1e-6;      // V non-increasing: every rise between samples below v_tol (1 + V(0))
 };
 
+// Completed: t_end reached (the identity is judged apart: identity_holds).
 enum class Status { Completed, Diverged, Limit };
 const char* status_name(Status s);
 
@@ -39,6 +40,8 @@ struct RunStats {
   double V0 = kNaN, V_end = kNaN, max_V_rise = 0;  // max over samples of V(t_k) − V(t_{k−1})
   bool V_non_increasing = true;   // over the samples visited
   double max_identity_error = 0;  // max |V(t) − V(0) + Q(t)| (damping: of its positive part)
+  double identity_tolerance = kNaN;  // from the integrator's (identity.hpp); NaN: no sample
+  bool identity_holds = false;       // max_identity_error <= identity_tolerance
   double max_theta_hat = 0;       // max over samples and j of |θ̂_j|
   std::vector<double> theta_hat_end;
 };
