@@ -165,9 +165,16 @@ integrator|$ex/kkk_x1sq.json --controller $k --theta theta1=2 --integrator euler
 not a finite number|$ex/kkk_x1sq.json --controller $k --theta theta1=x
 cannot read problem file|$tmp/nothere.json --controller $k --theta theta1=2
 plant|$ex/kkk_x1sq.json --controller $k --theta theta1=2 --plant $tmp/ref/pendulum/pendulum_plant.hpp
+--plant: cannot read header|$ex/kkk_x1sq.json --controller $k --theta theta1=2 --plant $tmp/nothere.hpp
 --x0: phi\\[1\\]\\[1\\]: 'log(1 + x1)' is not defined at x(0) = (-1, 0, 0) (log of 0|$tmp/kkk_log.json --controller $l --theta theta1=2 --x0=-1,0,0
 --x0: phi\\[1\\]\\[1\\]: 'log(1 + x1)' is not defined at x(0) = (-2, 0, 0) (log of a negative|$tmp/kkk_log.json --controller $l --theta theta1=2 --x0=-2,0,0
 EOF
+
+# An --out that cannot be made (a file in its path): bad input naming --out, nothing written.
+touch "$tmp/afile"
+"$tfsim" strict "$ex/kkk_x1sq.json" --controller "$k" --theta theta1=2 --out "$tmp/afile/run" >"$tmp/so" 2>"$tmp/se"; rc=$?
+[ $rc = 2 ] && [ "$(wc -l <"$tmp/se")" = 1 ] && grep -q "^tfsim strict: error: --out.*afile/run" "$tmp/se" && [ ! -e "$tmp/afile/run" ] \
+  && ok "bad --out: $(cat "$tmp/se")" || bad "bad --out: rc $rc $(cat "$tmp/se")"
 
 echo "$fails failure(s)"
 [ $fails = 0 ]

@@ -173,10 +173,29 @@ RunSettings run_settings(const Args& a) {
 }
 
 // Loads a header through the compile cache; a compile error is bad input (exit 2).
-Controller load(const std::string& header, const Args& a) {
+// `option` names the header in a message (an unreadable file is bad input too).
+Controller load(const std::string& header, const Args& a, const std::string& option) {
   CompileOptions co;
   co.cache_dir = a.cache, co.cxx = a.cxx;
-  return load_controller(header, co).controller;
+  try {
+    return load_controller(header, co).controller;
+  } catch (const BadInput&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw BadInput(option + ": " + e.what());
+  }
+}
+
+// OUT/plant and OUT itself; a directory that cannot be made is bad input naming --out.
+void make_out(const fs::path& out, const std::optional<tfgen::strict::PlantCode>& pc) {
+  try {
+    if (pc) write_atomically((out / "plant").string(), {{pc->name + ".hpp", pc->header}});
+    fs::create_directories(out);
+  } catch (const fs::filesystem_error& e) {
+    throw BadInput(fmt::format("--out {}: cannot create the directory ({})", out.string(), e.code().message()));
+  } catch (const std::exception& e) {
+    throw BadInput(fmt::format("--out: {}", e.what()));
+  }
 }
 
 // A generated header loaded through the cache from a temporary file (the
@@ -191,7 +210,7 @@ Controller load_generated(const tfgen::strict::PlantCode& pc, const Args& a) {
       fs::remove_all(d, ec);
     }
   } remove{dir};
-  return load((dir / (pc.name + ".hpp")).string(), a);
+  return load((dir / (pc.name + ".hpp")).string(), a, "the plant of " + pc.name);
 }
 
 // "identity error 2e-07 <= tolerance 3e-03" or "identity FAILS: error 1.1 > tolerance 3e-03".
@@ -243,7 +262,7 @@ int run(const Args& a, const std::string& command) {
   info.theta_hat0 = by_name(a.theta_hat0, pr.theta, "--theta-hat0", false, true);
   strict::Reference ref(a.reference, n);
 
-  Controller ctl = load(a.controller, a);
+  Controller ctl = load(a.controller, a, "--controller");
   const fs::path out = a.out;
   Controller plant;
   std::optional<tfgen::strict::PlantCode> pc;
@@ -252,13 +271,12 @@ int run(const Args& a, const std::string& command) {
     plant = load_generated(*pc, a);
     info.plant = (out / "plant" / (pc->name + ".hpp")).string();
   } else {
-    plant = load(a.plant, a), info.plant = a.plant;
+    plant = load(a.plant, a, "--plant"), info.plant = a.plant;
   }
   const Loop loop(runtime_problem(pr), plant, ctl, g, theta, ref);  // the last check of the input
-  if (pc) write_atomically((out / "plant").string(), {{pc->name + ".hpp", pc->header}});
+  make_out(out, pc);
   const RunSettings rs = run_settings(a);
 
-  fs::create_directories(out);
   const auto start = std::chrono::steady_clock::now();
   strict::RunStats st;
   {
