@@ -117,3 +117,33 @@ TEST_CASE("strict loop: slots and gains are checked") {
   two.par = {"theta[1]", "theta[2]"};
   CHECK_THROWS_AS(Loop(pb, two, ctl, {{1.0}, {}, {1.0}}, {1}, Reference("sin:1,1", 1)), BadInput);
 }
+
+TEST_CASE("strict loop n = 1: the identity judged against the integrator's tolerance, for every method") {
+  g_sign = 1;
+  // The designed plant: holds, the error below the tolerance, with each method.
+  for (Method m : {Method::Adaptive, Method::Rosenbrock, Method::Auto, Method::RK4}) {
+    RunSettings rs;
+    rs.integ.method = m, rs.integ.t_end = 10;
+    const RunStats st = run(make_loop("sin:1,0.5"), {0.8}, {0.3}, rs);
+    INFO(method_name(m) << ": error " << st.max_identity_error << ", tolerance " << st.identity_tolerance);
+    CHECK(st.status == Status::Completed);
+    CHECK(st.identity_holds);
+    CHECK(st.identity_tolerance > 0);
+    CHECK(st.identity_tolerance < 1e-4 * st.V0);
+  }
+  // The true plant x1' = θ x1² + x1/10 + u under the controller designed for θ x1² + u: V' != -c z².
+  Controller ctl{"hand_n1", 0, 0, 0, 0, {"x[1]", "yr[0]", "yr[1]", "theta_hat[1]"}, {"c[1]", "Gamma[1][1]"},
+                 {"u", "theta_hat_dot[1]", "z[1]"}, ctl_eval};
+  Controller other{"other_plant", 0, 0, 0, 0, {"x[1]", "u"}, {"theta[1]"}, {"x_dot[1]"},
+                   [](const double* in, const double* par, double* out) { out[0] = par[0] * in[0] * in[0] + in[0] / 10 + in[1]; }};
+  const Loop loop({"hand_n1", {"x1"}, {"theta1"}, false}, other, ctl, {{2.0}, {}, {5.0}}, {1.5}, Reference("sin:1,0.5", 1));
+  for (Method m : {Method::Auto, Method::RK4}) {
+    RunSettings rs;
+    rs.integ.method = m, rs.integ.t_end = 10;
+    const RunStats st = run(loop, {0.8}, {0.3}, rs);
+    INFO(method_name(m) << ": error " << st.max_identity_error << ", tolerance " << st.identity_tolerance);
+    CHECK(st.status == Status::Completed);
+    CHECK(!st.identity_holds);
+    CHECK(st.max_identity_error > 100 * st.identity_tolerance);
+  }
+}
