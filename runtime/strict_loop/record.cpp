@@ -63,7 +63,7 @@ ordered_json identity(const Problem& pb, const RunStats& st) {
   const bool judged = !std::isnan(st.identity_tolerance);
   return {{"equation", pb.damping ? "V(t) - V(0) + Q(t) <= 0" : "V(t) - V(0) + Q(t) = 0"},
           {"error", judged ? ordered_json(st.max_identity_error) : ordered_json(nullptr)},
-          {"tolerance", number(st.identity_tolerance)},
+          {"tolerance", judged && !std::isfinite(st.identity_tolerance) ? ordered_json("not finite") : number(st.identity_tolerance)},
           {"holds", judged ? ordered_json(st.identity_holds) : ordered_json(nullptr)}};
 }
 

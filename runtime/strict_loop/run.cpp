@@ -116,7 +116,8 @@ RunStats run(const Loop& loop, const std::vector<double>& x0, const std::vector<
   }
   if (!std::isnan(st.V0)) {
     st.identity_tolerance = bound.tolerance(st.integration.t_switch);
-    st.identity_holds = st.max_identity_error <= st.identity_tolerance;
+    // A step whose error is not finite leaves no tolerance: the identity is then not shown to hold.
+    st.identity_holds = std::isfinite(st.identity_tolerance) && st.max_identity_error <= st.identity_tolerance;
   }
   return st;
 }
