@@ -10,5 +10,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libginac-dev libcln-dev ginac-tools \
   libeigen3-dev libfmt-dev catch2 nlohmann-json3-dev libcli11-dev \
   libboost-dev libbenchmark-dev gnuplot-nox time \
-  libsdp-dev python3-sympy python3-cvxopt \
+  libsdp-dev python3-sympy python3-cvxopt python3-numpy python3-scipy \
   octave liboctave-dev parallel >/dev/null
