@@ -1,7 +1,7 @@
 # Convex synthesis (issue 12, spec convex-synthesis.md): problem files, LMI
 # and SOS synthesis, CSDP in a child process, exact certificates, emission.
 add_library(tfgen_convex STATIC
-  poly.cpp ldl.cpp putinar.cpp exact.cpp analyze.cpp problem.cpp density_input.cpp sdp.cpp csdp_child.cpp lmi.cpp emit.cpp variant_cli.cpp cli.cpp sos_cli.cpp newton.cpp sos.cpp certificate.cpp check.cpp plant.cpp)
+  poly.cpp ldl.cpp putinar.cpp exact.cpp analyze.cpp problem.cpp density_input.cpp sdp.cpp solver_process.cpp csdp_child.cpp lmi.cpp emit.cpp variant_cli.cpp cli.cpp sos_cli.cpp newton.cpp sos.cpp certificate.cpp check.cpp plant.cpp)
 # The convex controller's template, compiled in; tfgen_add_controller and the
 # install rules see it with the others. jacobian.h{pp}.in is shared with the
 # tuning-functions front end (listed there).

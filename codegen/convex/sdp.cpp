@@ -1,6 +1,11 @@
 // Scaling of the SDP data and the child process that runs CSDP.
 #include "convex/sdp.hpp"
 
+#include "convex/solver_process.hpp"
+#include "emit/numbers.hpp"
+#include "emit/verdict.hpp"
+
+#include <Eigen/Dense>
 #include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -66,10 +71,25 @@ std::vector<SdpEntry> merged(const std::vector<SdpEntry>& row) {
   return out;
 }
 
+// The Frobenius norm of a symmetric row, without overflow (scaled by its largest entry).
 double norm(const std::vector<SdpEntry>& row) {
-  double s = 0;
-  for (const auto& e : row) s += (e.i == e.j ? 1 : 2) * e.v * e.v;
-  return std::sqrt(s);
+  double big = 0, s = 0;
+  for (const auto& e : row) big = std::max(big, std::abs(e.v));
+  if (big == 0) return 0;
+  for (const auto& e : row) s += (e.i == e.j ? 1 : 2) * (e.v / big) * (e.v / big);
+  return big * std::sqrt(s);
+}
+
+// The solver layer refuses NaN and Inf data (a coefficient beyond the double range).
+void require_finite(const Sdp& s) {
+  bool ok = true;
+  for (const auto& e : s.C) ok = ok && std::isfinite(e.v);
+  for (const auto& row : s.A)
+    for (const auto& e : row) ok = ok && std::isfinite(e.v);
+  for (double v : s.a) ok = ok && std::isfinite(v);
+  if (!ok)
+    throw InputError("the semidefinite program has a coefficient that is not a finite double "
+                     "(a coefficient of the problem beyond the double range)");
 }
 
 struct Scaling {
@@ -153,48 +173,123 @@ std::string read_text(const std::filesystem::path& p) {
   return ss.str();
 }
 
-SdpSolution run_child(const Sdp& t) {
-  char tmpl[] = "/tmp/tfgen-csdp-XXXXXX";
-  if (!mkdtemp(tmpl)) throw std::runtime_error("cannot create a directory for the SDP solver");
-  const std::filesystem::path dir(tmpl);
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("cannot start the SDP solver (fork failed)");
-  if (pid == 0) child(t, dir.string());
-  int wstatus = 0;
-  while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {}
-  SdpSolution out;
-  out.log = read_text(dir / "csdp.log");
-  std::FILE* f = std::fopen((dir / "result.bin").c_str(), "rb");
-  bool ok = WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0 && f;
+bool read_result(const std::filesystem::path& file, std::size_t nblocks, SdpSolution& out) {
+  std::FILE* f = std::fopen(file.c_str(), "rb");
+  if (!f) return false;
   std::vector<double> obj;
-  ok = ok && std::fread(&out.status, sizeof out.status, 1, f) == 1 && read_doubles(f, obj) && obj.size() == 2 &&
-       read_doubles(f, out.y);
-  for (std::size_t b = 0; ok && b < 2 * t.blocks.size(); ++b) {
+  bool ok = std::fread(&out.status, sizeof out.status, 1, f) == 1 && read_doubles(f, obj) && obj.size() == 2 &&
+            read_doubles(f, out.y);
+  for (std::size_t b = 0; ok && b < 2 * nblocks; ++b) {
     std::vector<double> v;
     ok = read_doubles(f, v);
-    (b < t.blocks.size() ? out.X : out.Z).push_back(v);
+    (b < nblocks ? out.X : out.Z).push_back(v);
   }
-  if (f) std::fclose(f);
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
+  std::fclose(f);
+  if (ok) out.pobj = obj[0], out.dobj = obj[1];
+  return ok;
+}
+
+double g_budget = kDefaultSolverSeconds;  // --solver-seconds
+double g_used = 0;                        // by the solves so far
+
+std::string limit_text() { return fmt::format("--solver-seconds {}", g_budget); }
+
+SdpSolution run_child(const Sdp& t) {
+  const double left = g_budget - g_used;
+  if (left <= 0)
+    throw SolverTimeLimit(fmt::format("the SDP solver's time limit ({}) was used up before a solve of {}",
+                                     limit_text(), size_text(t)));
+  const ScratchDir dir;
+  const ChildExit ex = run_child_process([&] { child(t, dir.path()); }, left);
+  g_used += ex.seconds;
+  if (ex.timed_out)
+    throw SolverTimeLimit(fmt::format("the SDP solver (CSDP) was stopped at its time limit ({}) on a problem with {}",
+                                     limit_text(), size_text(t)));
+  SdpSolution out;
+  out.log = read_text(std::filesystem::path(dir.path()) / "csdp.log");
+  const int w = ex.wstatus;
+  const bool ok = WIFEXITED(w) && WEXITSTATUS(w) == 0 &&
+                  read_result(std::filesystem::path(dir.path()) / "result.bin", t.blocks.size(), out);
   if (!ok) {
-    const std::string how = WIFSIGNALED(wstatus) ? fmt::format("was killed by signal {}", WTERMSIG(wstatus))
-                                                 : fmt::format("exited with code {}", WEXITSTATUS(wstatus));
+    const std::string how = WIFSIGNALED(w) ? fmt::format("was killed by signal {}", WTERMSIG(w))
+                                           : fmt::format("exited with code {}", WEXITSTATUS(w));
     throw std::runtime_error(fmt::format("the SDP solver (CSDP) {} on a problem with {}", how, size_text(t)));
   }
-  out.pobj = obj[0];
-  out.dobj = obj[1];
   return out;
+}
+
+bool finite_result(const SdpSolution& r) {
+  bool ok = std::isfinite(r.pobj) && std::isfinite(r.dobj);
+  for (double v : r.y) ok = ok && std::isfinite(v);
+  for (const auto* M : {&r.X, &r.Z})
+    for (const auto& blk : *M)
+      for (double v : blk) ok = ok && std::isfinite(v);
+  return ok;
+}
+
+// CSDP takes no block of size 0 (an empty Gram basis): the program without
+// them; keep[b'] is the original index of block b'.
+Sdp without_empty_blocks(const Sdp& s, std::vector<std::size_t>& keep) {
+  std::vector<int> to(s.blocks.size(), -1);
+  Sdp t;
+  for (std::size_t b = 0; b < s.blocks.size(); ++b)
+    if (s.blocks[b].size > 0) to[b] = static_cast<int>(keep.size()), keep.push_back(b), t.blocks.push_back(s.blocks[b]);
+  const auto moved = [&](std::vector<SdpEntry> row) {
+    for (auto& e : row) e.block = to[static_cast<std::size_t>(e.block)];
+    return row;
+  };
+  t.C = moved(s.C);
+  for (const auto& row : s.A) t.A.push_back(moved(row));
+  t.a = s.a;
+  return t;
+}
+
+// No constraints: max tr(C X) over X >= 0 is 0 at X = 0 when C <= 0 (Z = -C),
+// else unbounded (status 2, "dual infeasible"). CSDP itself cannot take k = 0.
+SdpSolution solve_unconstrained(const Sdp& t) {
+  SdpSolution r;
+  bool bounded = true;
+  for (std::size_t b = 0; b < t.blocks.size(); ++b) {
+    const int n = t.blocks[b].size;
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+    for (const auto& e : t.C)
+      if (e.block == static_cast<int>(b)) C(e.i, e.j) = C(e.j, e.i) = e.v;
+    if (n > 0) bounded = bounded && Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(C).eigenvalues().maxCoeff() <= 0;
+    const bool diag = t.blocks[b].diag;
+    std::vector<double> X(diag ? n : n * n, 0.0), Z = X;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        if (diag ? i == j : true) Z[diag ? i : i * n + j] = -C(i, j);
+    r.X.push_back(X);
+    r.Z.push_back(Z);
+  }
+  r.status = bounded ? 0 : 2;
+  r.log = "no constraints: solved without CSDP";
+  return r;
 }
 
 }  // namespace
 
+void set_solver_seconds(double seconds) {
+  if (!(seconds > 0 && std::isfinite(seconds))) throw InputError("--solver-seconds: must be a finite number > 0");
+  g_budget = seconds;
+}
+
+double solver_seconds() { return g_budget; }
+
 SdpSolution solve_sdp(const Sdp& sdp) {
   const auto t0 = std::chrono::steady_clock::now();
+  require_finite(sdp);
+  std::vector<std::size_t> keep;
   Scaling sc;
-  const Sdp t = scaled(sdp, sc);
-  SdpSolution r = run_child(t);
+  const Sdp t = scaled(without_empty_blocks(sdp, keep), sc);
+  SdpSolution r = t.A.empty() ? solve_unconstrained(t) : run_child(t);
+  if (r.X.size() == keep.size()) {  // the empty blocks back, with empty values
+    BlockValues X(sdp.blocks.size()), Z(sdp.blocks.size());
+    for (std::size_t b = 0; b < keep.size(); ++b) X[keep[b]] = r.X[b], Z[keep[b]] = r.Z[b];
+    r.X = X, r.Z = Z;
+  }
+  if (!finite_result(r)) r.status = 9;  // "numerical trouble (NaN or Inf)": never read as solved
   // Unscale: X = beta X', y_i = gamma s_i y'_i, Z = gamma Z' (sdp.hpp's forms).
   for (auto& blk : r.X)
     for (auto& v : blk) v *= sc.beta;

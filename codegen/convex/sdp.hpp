@@ -8,6 +8,8 @@
 // of nonnegative variables.
 #pragma once
 
+#include "emit/verdict.hpp"
+
 #include <string>
 #include <vector>
 
@@ -48,8 +50,27 @@ double at(const BlockValues& X, const Sdp& s, int b, int i, int j);
 
 // Scales the data (every constraint row to unit norm, a and C to unit
 // largest entry), solves with CSDP in a child process and unscales. Never
-// exits or prints; a crash of the solver is a std::runtime_error.
+// exits or prints. Data that is not finite is an InputError; a program
+// without constraints is solved here (X = 0, or unbounded: status 2); a
+// NaN/Inf result is status 9; a crash of the solver is a std::runtime_error;
+// running out of the time budget (set_solver_seconds) kills the child and
+// throws tfgen::NotEstablished naming the limit.
 SdpSolution solve_sdp(const Sdp& sdp);
+
+// The wall-clock budget of all CSDP solves of one command together
+// (--solver-seconds; default kDefaultSolverSeconds). InputError naming
+// --solver-seconds unless seconds is a finite number > 0.
+constexpr double kDefaultSolverSeconds = 120;
+void set_solver_seconds(double seconds);
+double solver_seconds();
+
+// The time limit was reached (not established; no retry may swallow it).
+struct SolverTimeLimit : NotEstablished {
+  using NotEstablished::NotEstablished;
+};
+
+// True if CSDP's status counts as solved (0 solved, 3 reduced accuracy).
+inline bool solved(int status) { return status == 0 || status == 3; }
 
 // "solved", "primal infeasible", ... for a CSDP status.
 std::string status_text(int status);
