@@ -7,20 +7,77 @@
 #include <cln/real.h>
 #include <cln/rational_io.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace tfgen::convex {
 
+namespace {
+
+const GiNaC::numeric kHuge = GiNaC::numeric(10).power(100);  // the coefficient rule's bound
+
+// "about 3e200" for a number too long to print.
+std::string magnitude_text(const GiNaC::numeric& v) {
+  const double lg = GiNaC::log(GiNaC::abs(v)).to_double() / std::log(10.0), e = std::floor(lg + 1e-9);
+  return fmt::format("about {}{:.2g}e{}", v.is_negative() ? "-" : "", std::pow(10.0, lg - e), static_cast<long>(e));
+}
+
+void check_number(const GiNaC::numeric& v, const std::string& key) {
+  for (const GiNaC::numeric& part : {v.real(), v.imag()}) {
+    const GiNaC::numeric a = GiNaC::abs(part);
+    if (a.is_zero() || (a <= kHuge && a * kHuge >= 1)) continue;
+    throw InputError(fmt::format("{}: the number {} is outside the coefficient range (0, or 1e-100 <= |v| <= 1e100)",
+                                 key, magnitude_text(part)));
+  }
+}
+
+void check_numbers(const GiNaC::ex& e, const std::string& key) {
+  if (GiNaC::is_a<GiNaC::numeric>(e)) return check_number(GiNaC::ex_to<GiNaC::numeric>(e), key);
+  for (std::size_t i = 0; i < e.nops(); ++i) check_numbers(e.op(i), key);
+}
+
+}  // namespace
+
+void check_magnitudes(const GiNaC::ex& e, const std::string& key) {
+  check_numbers(e, key);
+  const GiNaC::ex x = GiNaC::expand(e);
+  check_numbers(x, key);
+  GiNaC::numeric lo = 0, hi = 0;
+  const auto see = [&](const GiNaC::ex& t) {
+    GiNaC::ex c = 1;
+    if (GiNaC::is_a<GiNaC::numeric>(t)) c = t;
+    else if (GiNaC::is_a<GiNaC::mul>(t))
+      for (std::size_t i = 0; i < t.nops(); ++i)
+        if (GiNaC::is_a<GiNaC::numeric>(t.op(i))) c = t.op(i);
+    const GiNaC::numeric a = GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(c));
+    if (a.is_zero()) return;
+    if (lo.is_zero() || a < lo) lo = a;
+    if (a > hi) hi = a;
+  };
+  if (GiNaC::is_a<GiNaC::add>(x))
+    for (std::size_t i = 0; i < x.nops(); ++i) see(x.op(i));
+  else
+    see(x);
+  if (!lo.is_zero() && hi > lo * kHuge)
+    throw InputError(fmt::format("{}: its coefficients span more than 100 decades ({} to {}), beyond the coefficient rule",
+                                 key, magnitude_text(lo), magnitude_text(hi)));
+}
+
 GiNaC::ex parse_expr(const std::string& text, const GiNaC::symtab& table, const std::string& key) {
   GiNaC::parser reader(table, true);
+  GiNaC::ex e;
   try {
-    return reader(text);
-  } catch (const std::exception& e) {
-    std::string why = e.what();
+    e = reader(text);
+  } catch (const std::exception& ex) {
+    std::string why = ex.what();
     if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
     throw InputError(key + ": cannot parse '" + text + "' (" + why + ")");
   }
+  check_magnitudes(e, key);
+  return e;
 }
 
 bool is_rational_polynomial(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& vars) {
@@ -114,11 +171,14 @@ std::vector<Mono> monomials(int dims, int lo, int hi) {
 }
 
 Rational rational_of(const std::string& text, const std::string& key) {
+  Rational r;
   try {
-    return parse_rational(text);
+    r = parse_rational(text);
   } catch (const InputError&) {
     throw InputError(key + ": '" + text + "' is not a number");
   }
+  check_number(GiNaC::numeric(r), key);
+  return r;
 }
 
 std::string rat_str(const Rational& r) {
