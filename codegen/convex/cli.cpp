@@ -80,10 +80,13 @@ int run_lmi(int argc, char** argv) {
                                         "(default: lmi.decay of the file, else 0)");
   auto* gb = app.add_option("--gain-bound", gain_bound,
                             "bound on ||K|| (largest singular value), through Q >= I and ||L|| <= bound");
+  double solver_s = kDefaultSolverSeconds;
+  app.add_option("--solver-seconds", solver_s, fmt::format("wall-clock limit of the SDP solves (default {})", kDefaultSolverSeconds));
   VariantArgs va;
   add_variant_options(app, va);
   if (const auto rc = parse_subcommand(app, argc, argv)) return *rc;
   const Variant variant = variant_of(app, va);
+  set_solver_seconds(solver_s);
   const Problem pr = read_problem(file);
   if (pr.m() == 0) throw InputError("inputs: missing (tfgen lmi synthesises u = K x)");
   const Rational decay = decay_text.empty() ? pr.lmi.decay : rational_of(decay_text, "--decay");

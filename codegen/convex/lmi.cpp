@@ -8,6 +8,9 @@
 
 #include <cln/real.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace tfgen::convex {
 namespace {
 
@@ -124,34 +127,99 @@ Sdp lmi_sdp(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double lambda, d
 
 }  // namespace
 
+namespace {
+
+// One solve of (6.6) in coordinates x = T x~ and time tau = sigma t:
+// A~ = T^-1 A T / sigma, B~ = T^-1 B / sigma, lambda~ = lambda / sigma; the
+// same LMI, better conditioned. Back: Q = T Q~ T^T, L = L~ T^T, K = K~ T^-1.
+struct Scaled {
+  Eigen::MatrixXd T;
+  double sigma = 1;
+  Eigen::MatrixXd Qs, Q, L, K, P;  // Qs: Q~ of the scaled problem
+  double margin = -1;
+  SdpSolution sdp;
+  std::string sizes;
+};
+
+Scaled solve_scaled(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double lambda, double gain_bound,
+                    const Eigen::MatrixXd& T, double sigma) {
+  Scaled r;
+  r.T = T;
+  r.sigma = sigma;
+  const int n = static_cast<int>(A.rows()), m = static_cast<int>(B.cols());
+  const Eigen::MatrixXd Ti = T.inverse(), As = Ti * A * T / sigma, Bs = Ti * B / sigma;
+  const Sdp s = lmi_sdp(As, Bs, lambda / sigma, 1e3, gain_bound);
+  r.sizes = size_text(s);
+  r.sdp = solve_sdp(s);
+  if (!solved(r.sdp.status)) return r;
+  Eigen::MatrixXd Ls = Eigen::MatrixXd::Zero(m, n);
+  r.Qs = Eigen::MatrixXd::Zero(n, n);
+  std::size_t v = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j) r.Qs(i, j) = r.Qs(j, i) = r.sdp.y[v++];
+  for (int k = 0; k < m; ++k)
+    for (int l = 0; l < n; ++l) Ls(k, l) = r.sdp.y[v++];
+  r.margin = r.sdp.y[v];
+  const Eigen::MatrixXd Ps = r.Qs.inverse();
+  r.Q = T * r.Qs * T.transpose();
+  r.L = Ls * T.transpose();
+  r.K = Ls * Ps * Ti;  // K~ T^-1, K~ = L~ Q~^-1
+  r.P = Ti.transpose() * Ps * Ti;
+  r.P = ((r.P + r.P.transpose()) / 2).eval();  // exactly symmetric (no aliasing)
+  return r;
+}
+
+// Q~^(1/2), its eigenvalues kept above 1e-12 of the largest: the next
+// coordinates make the next Q~ close to a multiple of I.
+Eigen::MatrixXd sqrt_psd(const Eigen::MatrixXd& Q) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es((Q + Q.transpose()) / 2);
+  const double top = std::max(es.eigenvalues().maxCoeff(), 1e-300);
+  const Eigen::VectorXd d = es.eigenvalues().cwiseMax(1e-12 * top).cwiseSqrt() / std::sqrt(top);
+  return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+}
+
+constexpr double kMinMargin = 1e-7;  // of the scaled problem
+constexpr int kRecentres = 8;
+
+}  // namespace
+
 LmiResult synthesize_lmi(const Problem& pr, const Rational& decay, double gain_bound) {
   LmiResult r;
   r.lin = linearize(pr);
   r.decay = decay;
   r.gain_bound = gain_bound;
   const Eigen::MatrixXd A = to_eigen(r.lin.A), B = to_eigen(r.lin.B);
-  const int n = static_cast<int>(A.rows()), m = static_cast<int>(B.cols());
-  const double mu = 1e3;
-  const Sdp s = lmi_sdp(A, B, cln::double_approx(decay), mu, gain_bound);
-  r.sizes = size_text(s);
-  r.sdp = solve_sdp(s);
-  if (r.sdp.status != 0 && r.sdp.status != 3)
-    throw InputError(fmt::format("lmi: the SDP solver stopped: {} ({})", status_text(r.sdp.status), r.sizes));
-  r.Q = Eigen::MatrixXd::Zero(n, n);
-  r.L = Eigen::MatrixXd::Zero(m, n);
-  std::size_t v = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = i; j < n; ++j) r.Q(i, j) = r.Q(j, i) = r.sdp.y[v++];
-  for (int k = 0; k < m; ++k)
-    for (int l = 0; l < n; ++l) r.L(k, l) = r.sdp.y[v++];
-  r.margin = r.sdp.y[v];
-  if (!(r.margin > 1e-7))
-    throw NotEstablished(fmt::format("lmi: no state feedback with decay rate {}{} exists (largest margin {:.3g}; {})",
-                                rat_str(decay), gain_bound > 0 ? fmt::format(" and ||K|| <= {}", gain_bound) : "",
-                                r.margin, r.sizes));
-  r.P = r.Q.inverse();
-  r.P = ((r.P + r.P.transpose()) / 2).eval();  // exactly symmetric (no aliasing)
-  r.K = r.L * r.P;  // K = L Q^-1
+  const double lambda = cln::double_approx(decay);
+  if (!A.allFinite() || !B.allFinite()) throw InputError("lmi: the linearisation at the origin is not finite");
+  // First the data as it is; if the margin is too small, time scaled to the
+  // data and (without a gain bound, which fixes the coordinates of K) the
+  // coordinates re-centred on the last Q, up to kRecentres times.
+  const double sigma = std::max(1.0, lambda + A.norm() + B.norm());
+  Eigen::MatrixXd T = Eigen::MatrixXd::Identity(A.rows(), A.rows());
+  Scaled best, cur;
+  int solves = 0;
+  for (int k = 0; k <= 1 + (gain_bound > 0 ? 0 : kRecentres); ++k) {
+    cur = solve_scaled(A, B, lambda, gain_bound, T, k == 0 ? 1.0 : sigma);
+    ++solves;
+    if (k == 0 || (solved(cur.sdp.status) && cur.margin > best.margin)) best = cur;
+    if (best.margin > kMinMargin || (solved(cur.sdp.status) && !cur.Qs.allFinite())) break;
+    if (k > 0 && !solved(cur.sdp.status)) break;
+    if (k > 0 && gain_bound <= 0 && solved(cur.sdp.status)) {
+      T = T * sqrt_psd(cur.Qs);
+      T /= T.norm();
+    }
+  }
+  r.sizes = best.sizes;
+  r.sdp = best.sdp;
+  if (!solved(best.sdp.status))
+    throw NotEstablished(fmt::format("lmi: the SDP solver stopped: {} ({})", status_text(best.sdp.status), r.sizes));
+  r.margin = best.margin;
+  if (!(r.margin > kMinMargin))
+    throw NotEstablished(fmt::format("lmi: no state feedback with decay rate {}{} found (largest margin {:.3g} in {} "
+                                     "solve(s), scaled and re-centred; CSDP's margin is no proof that none exists; {})",
+                                     rat_str(decay), gain_bound > 0 ? fmt::format(" and ||K|| <= {}", gain_bound) : "",
+                                     r.margin, solves, r.sizes));
+  r.Q = best.Q, r.L = best.L, r.K = best.K, r.P = best.P;
   r.check = check_lmi(r.lin.A, r.lin.B, r.K, r.P, decay);
   // ||K|| (the largest singular value), checked on K as emitted.
   r.check.norm_K = Eigen::JacobiSVD<Eigen::MatrixXd>(r.K).singularValues()(0);
