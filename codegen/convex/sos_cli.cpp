@@ -12,7 +12,10 @@
 #include <cln/real.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <set>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -63,13 +66,17 @@ std::string basis_text(const Basis& B, const std::vector<std::string>& names) {
   return fmt::format("[{}]{}", s, p.empty() ? "" : "; pruned " + p);
 }
 
-void require_solved(const SosSolve& s, const char* what) {
+// Why a solve gives nothing: CSDP's status alone is no proof of
+// infeasibility (no dual certificate is checked), so never "does not exist".
+std::string unsolved_text(const SosSolve& s, const std::string& what) {
   if (s.sol.status == 1)
-    throw NotEstablished(fmt::format("no controller of this form exists (the SOS program of the {} is infeasible; {})", what,
-                                 size_text(s.sdp)));
-  if (s.sol.status != 0 && s.sol.status != 3)
-    throw std::runtime_error(fmt::format("the SDP solver stopped on the {}: {} ({})", what, status_text(s.sol.status),
-                                         size_text(s.sdp)));
+    return fmt::format("CSDP reported the SOS program of the {} infeasible (no exact infeasibility certificate; {})",
+                       what, size_text(s.sdp));
+  return fmt::format("the SDP solver stopped on the {}: {} ({})", what, status_text(s.sol.status), size_text(s.sdp));
+}
+
+void require_solved(const SosSolve& s, const std::string& what) {
+  if (!solved(s.sol.status)) throw NotEstablished(unsolved_text(s, what));
 }
 
 struct Synthesis {
@@ -82,6 +89,8 @@ struct Synthesis {
   Basis basis;
   std::vector<Multiplier> mult;  // (7.7), none without parameters
   ExactCert gram;
+  bool gram_solved = false;  // the Gram search for the rounded c was solved
+  std::string how;           // which candidate c is (the interior re-solve, ...)
   std::string sizes;
   double solve_s = 0, certificate_s = 0;  // wall times: the SDP solves, the exact certificate
   double basis_s = 0;                     // of set-up: the three Newton-polytope bases
@@ -102,12 +111,96 @@ std::vector<GiNaC::ex> c_of(const Problem& pr, const std::vector<Unknown>& u, co
   return c;
 }
 
-// Spec 3.4: l1 optimum; interior re-solve on its support with l1 <= 1.01 l1*
-// (objective "feasibility": on every coefficient, l1 <= 2 l1*);
-// c rounded to the printed digits; Grams for that c; exact Gram.
-Synthesis synthesize(const Problem& pr, int digits) {
-  Synthesis s;
+// A controller to round and certify: c on `support`, and how it was found.
+struct Candidate {
+  std::string how;  // "the interior re-solve (l1 <= 1.01 l1*)", ...
+  std::vector<Unknown> support;
+  std::vector<double> c;
+  double margin = 0;
+};
+
+// The interior re-solve of spec 3.4 on `support`: max t with Q = Q' + tI and
+// l1 <= growth * l1*. nullopt (and `tried` told why) when it is not solved.
+std::optional<Candidate> interior(const Problem& pr, const Terms& ms, const std::vector<Multiplier>& mult,
+                                  const std::vector<Unknown>& support, double growth, double l1, Synthesis& s,
+                                  std::vector<std::string>& tried) {
+  const std::string how = fmt::format("interior re-solve (l1 <= {} l1*, {} of {} coefficients)", growth,
+                                      support.size(), s.unknowns.size());
+  const AffinePoly GS = density_G(pr, support);
+  const Clock::time_point tb = Clock::now();
+  const Basis B2 = sos_basis(support_with(GS.support_union(), ms), pr.n());
+  s.basis_s += seconds_since(tb);
+  const SosSolve in = solve_sos(GS, B2, SosMode::Interior, growth * l1, mult);
+  s.solve_s += in.sol.seconds;
+  if (!solved(in.sol.status)) {
+    tried.push_back(unsolved_text(in, how));
+    return std::nullopt;
+  }
+  return Candidate{"the " + how, support, in.c, in.t};
+}
+
+// The rounded controller of a candidate, its Gram search and exact Gram.
+// True when the exact certificate holds; else `tried` says why.
+bool certify(const Problem& pr, const Terms& ms, const Candidate& cand, int digits, Synthesis& s,
+             std::vector<std::string>& tried) {
+  s.how = cand.how;
+  s.support = cand.support;
+  s.margin = cand.margin;
+  s.c_interior = cand.c;
+  s.c_exact.clear();
+  for (double v : cand.c) s.c_exact.push_back(round_sig(v, digits));
+  s.c = c_of(pr, s.support, s.c_exact);
+  AffinePoly GF;
+  GF.g0 = density_G_fixed(pr, s.c);
+  Clock::time_point tb = Clock::now();
+  s.basis = sos_basis(support_with(GF.g0, ms), pr.n());
+  s.basis_s += seconds_since(tb);
+  const SosSolve fx = solve_sos(GF, s.basis, SosMode::Fixed, 0, s.mult);
+  s.solve_s += fx.sol.seconds;
+  if (!solved(fx.sol.status)) {
+    tried.push_back(unsolved_text(fx, "Gram search for the rounded controller of " + cand.how));
+    return false;
+  }
+  s.gram_solved = true;
+  s.margin_fixed = fx.t;
+  s.sizes = size_text(fx.sdp);
+  tb = Clock::now();
+  s.gram = exact_certificate(GF.g0, s.basis, s.mult, fx);
+  s.certificate_s += seconds_since(tb);
+  if (!s.gram.ok) tried.push_back("the rounded controller of " + cand.how + ": " + s.gram.why);
+  return s.gram.ok;
+}
+
+// What was tried before the controller kept (nothing when the first try held).
+Synthesis reported(const Synthesis& s, const std::vector<std::string>& tried) {
+  for (const auto& t : tried) std::printf("retried after: %s\n", t.c_str());
+  if (!tried.empty()) std::printf("controller: from %s\n", s.how.c_str());
+  return s;
+}
+
+// The l1 optimum (spec 3.4), printed; its support (sparse for "l1").
+SosSolve l1_optimum(const Problem& pr, const AffinePoly& G, const Basis& B1, Synthesis& s) {
   const auto names = pr.xp_names();
+  const SosSolve l1 = solve_sos(G, B1, SosMode::L1, 0, s.mult);
+  require_solved(l1, "l1 synthesis");
+  s.solve_s += l1.sol.seconds;
+  s.first_sdp = sdp_size(B1, l1.sdp);
+  s.c_l1 = l1.c;
+  s.unknowns = G.unknowns;
+  for (double v : l1.c) s.l1 += std::abs(v);
+  for (std::size_t i = 0; i < pr.m(); ++i)
+    std::printf("l1 optimum: %s = %s  (l1 = %.6g; %s)\n", pr.inputs[i].c_str(),
+                poly_text(G.unknowns, l1.c, i, names).c_str(), s.l1, size_text(l1.sdp).c_str());
+  return l1;
+}
+
+// Spec 3.4 for one form of c: l1 optimum; interior re-solve on its support
+// with l1 <= 1.01 l1* (objective "feasibility": on every coefficient,
+// l1 <= 2 l1*); c rounded to the printed digits; Grams for that c; exact
+// Gram. When a step fails, the next of: the interior re-solve with
+// l1 <= 1.1 l1*, on every coefficient with l1 <= 2 l1*, and the rounded l1
+// optimum itself. The synthesis when one is certified exactly.
+std::optional<Synthesis> synthesize_form(const Problem& pr, int digits, Synthesis& s, std::vector<std::string>& tried) {
   const AffinePoly G = density_G(pr, all_unknowns(pr));
   s.mult = putinar_multipliers(pr);
   const Terms ms = multiplier_support(s.mult);
@@ -115,49 +208,73 @@ Synthesis synthesize(const Problem& pr, int digits) {
   const Basis B1 = sos_basis(support_with(G.support_union(), ms), pr.n());
   s.basis_s += seconds_since(tb);
   std::printf("G (%s): %zu monomials, affine in %zu coefficients of c; basis z = %s\n",
-              pr.q() ? "(6.18) - sum s_j c_j of (7.7)" : "6.18", G.support_union().size(), G.unknowns.size(), basis_text(B1, names).c_str());
-  const SosSolve l1 = solve_sos(G, B1, SosMode::L1, 0, s.mult);
-  require_solved(l1, "l1 synthesis");
-  s.solve_s += l1.sol.seconds;
-  s.first_sdp = sdp_size(B1, l1.sdp);
-  s.c_l1 = l1.c;
-  s.unknowns = G.unknowns;
+              pr.q() ? "(6.18) - sum s_j c_j of (7.7)" : "6.18", G.support_union().size(), G.unknowns.size(),
+              basis_text(B1, pr.xp_names()).c_str());
+  s.l1 = 0;
+  const SosSolve l1 = l1_optimum(pr, G, B1, s);
   double cmax = 0;
-  for (double v : l1.c) s.l1 += std::abs(v), cmax = std::max(cmax, std::abs(v));
-  for (std::size_t i = 0; i < pr.m(); ++i)
-    std::printf("l1 optimum: %s = %s  (l1 = %.6g; %s)\n", pr.inputs[i].c_str(),
-                poly_text(G.unknowns, l1.c, i, names).c_str(), s.l1, size_text(l1.sdp).c_str());
+  for (double v : l1.c) cmax = std::max(cmax, std::abs(v));
   // l1: the interior point keeps the sparse support of the optimum; feasibility:
   // every coefficient of c is free, in an l1 ball twice the optimum's (which
   // only sets the scale), so the margin is as large as that ball allows.
   const bool sparse = pr.density->objective == "l1";
+  std::vector<Unknown> support;
+  std::vector<double> c_sparse;
   for (std::size_t j = 0; j < G.unknowns.size(); ++j)
-    if (!sparse || std::abs(l1.c[j]) > 1e-6 * std::max(1.0, cmax)) s.support.push_back(G.unknowns[j]);
-  const AffinePoly GS = density_G(pr, s.support);
-  tb = Clock::now();
-  const Basis B2 = sos_basis(support_with(GS.support_union(), ms), pr.n());
-  s.basis_s += seconds_since(tb);
-  const SosSolve in = solve_sos(GS, B2, SosMode::Interior, (sparse ? 1.01 : 2.0) * s.l1, s.mult);
-  require_solved(in, "interior re-solve");
-  s.solve_s += in.sol.seconds;
-  s.margin = in.t;
-  s.c_interior = in.c;
-  for (double v : in.c) s.c_exact.push_back(round_sig(v, digits));
-  s.c = c_of(pr, s.support, s.c_exact);
-  AffinePoly GF;
-  GF.g0 = density_G_fixed(pr, s.c);
-  tb = Clock::now();
-  s.basis = sos_basis(support_with(GF.g0, ms), pr.n());
-  s.basis_s += seconds_since(tb);
-  const SosSolve fx = solve_sos(GF, s.basis, SosMode::Fixed, 0, s.mult);
-  require_solved(fx, "Gram search for the rounded controller");
-  s.margin_fixed = fx.t;
-  s.solve_s += fx.sol.seconds;
-  s.sizes = size_text(fx.sdp);
-  const Clock::time_point t0 = Clock::now();
-  s.gram = exact_certificate(GF.g0, s.basis, s.mult, fx);
-  s.certificate_s = seconds_since(t0);
-  return s;
+    if (!sparse || std::abs(l1.c[j]) > 1e-6 * std::max(1.0, cmax)) support.push_back(G.unknowns[j]), c_sparse.push_back(l1.c[j]);
+  using Resolve = std::pair<const std::vector<Unknown>*, double>;  // support, l1 growth
+  const std::vector<Resolve> resolves = sparse ? std::vector<Resolve>{{&support, 1.01}, {&support, 1.1}, {&G.unknowns, 2.0}}
+                                               : std::vector<Resolve>{{&G.unknowns, 2.0}, {&G.unknowns, 4.0}};
+  for (const auto& [sup, growth] : resolves)
+    if (const auto cand = interior(pr, ms, s.mult, *sup, growth, s.l1, s, tried);
+        cand && certify(pr, ms, *cand, digits, s, tried))
+      return s;
+  if (certify(pr, ms, Candidate{"the l1 optimum itself", support, c_sparse, 0}, digits, s, tried)) return s;
+  return std::nullopt;
+}
+
+// The problem with c of the given degrees only (a controller of the asked form, its other coefficients zero).
+Problem with_degrees_up_to(const Problem& pr, int cap) {
+  Problem q = pr;
+  for (auto& ms : q.density->c_monomials)
+    ms.erase(std::remove_if(ms.begin(), ms.end(), [&](const Mono& m) { return degree(m) > cap; }), ms.end());
+  return q;
+}
+
+// The first failure (the asked form's), and how many others there were.
+std::string tried_text(const std::vector<std::string>& tried) {
+  for (const auto& t : tried) std::printf("retried after: %s\n", t.c_str());
+  return fmt::format("no exactly certified controller found: {}{}", tried.front(),
+                     tried.size() > 1 ? fmt::format("; and {} other attempt(s) (listed above)", tried.size() - 1) : "");
+}
+
+// The asked form of c (synthesize_form), then the same with c of lower
+// degrees, highest first: the first controller certified exactly; else not
+// established, saying what was tried. The asked form's l1 program unsolved
+// (every lower form is a restriction of it) or a time limit ends it at once.
+Synthesis synthesize(const Problem& pr, int digits) {
+  Synthesis s;
+  std::vector<std::string> tried;
+  std::set<int> degrees;
+  for (const auto& ms : pr.density->c_monomials)
+    for (const auto& m : ms) degrees.insert(degree(m));
+  const std::vector<int> caps(degrees.rbegin(), degrees.rend());
+  if (synthesize_form(pr, digits, s, tried)) return reported(s, tried);
+  for (std::size_t k = 1; k < caps.size(); ++k) {
+    std::printf("retry: c of degree at most %d\n", caps[k]);
+    try {
+      if (synthesize_form(with_degrees_up_to(pr, caps[k]), digits, s, tried)) {
+        s.how += fmt::format(", c of degree at most {}", caps[k]);
+        return reported(s, tried);
+      }
+    } catch (const SolverTimeLimit&) {
+      throw;
+    } catch (const NotEstablished& e) {
+      tried.push_back(e.what());
+    }
+  }
+  if (tried.empty()) tried.push_back("nothing to try");
+  throw NotEstablished(tried_text(tried));
 }
 
 }  // namespace
@@ -213,8 +330,9 @@ int run_synthesis(const Problem& pr, const SosArgs& a) {
   std::vector<double> printed;
   for (const auto& v : s.c_exact) printed.push_back(cln::double_approx(v));
   for (std::size_t k = 0; k < pr.m(); ++k)
-    std::printf("%s = %s  (emitted: the interior point rounded to %d digits)\n", pr.inputs[k].c_str(),
-                poly_text(s.support, printed, k, pr.xp_names()).c_str(), a.digits);
+    std::printf("%s = %s  (emitted: %s rounded to %d digits)\n", pr.inputs[k].c_str(),
+                poly_text(s.support, printed, k, pr.xp_names()).c_str(),
+                s.how.rfind("the interior", 0) == 0 ? "the interior point" : s.how.c_str(), a.digits);
   const Clock::time_point t_cert = Clock::now();
   const nlohmann::ordered_json cert = certificate_json(pr, s.c, s.basis, s.gram.Q, s.mult, s.gram.S);
   CheckResult chk = check_certificate(cert);
@@ -267,6 +385,9 @@ int run_sos(int argc, char** argv) {
       ->check(CLI::Range(2, 15));
   app.add_option("--certificate", a.certificate, "re-check a NAME.certificate.json without the solver (FILE unused)");
   app.add_option("--check", a.check, "decide whether a given controller satisfies (6.18): \"u=EXPR\"");
+  double solver_s = kDefaultSolverSeconds;
+  auto* solver_opt = app.add_option("--solver-seconds", solver_s,
+                 fmt::format("wall-clock limit of the SDP solves, synthesis or --check (default {})", kDefaultSolverSeconds));
   app.add_flag("--stats", a.stats, "print one line 'stats: {...}' of wall times (set-up, solve, certificate, emission)");
   VariantArgs va;
   add_variant_options(app, va);
@@ -274,6 +395,9 @@ int run_sos(int argc, char** argv) {
   a.variant = variant_of(app, va);
   a.jacobian = va.jacobian;
   a.mex = va.mex();
+  set_solver_seconds(solver_s);
+  if (solver_opt->count() && !a.certificate.empty())
+    throw InputError("--solver-seconds: has no effect with --certificate (the check runs no solver)");
   if (!a.certificate.empty()) refuse_variant(app, "--certificate");
   if (!a.check.empty()) refuse_variant(app, "--check");
   if (a.stats && (!a.check.empty() || !a.certificate.empty()))
