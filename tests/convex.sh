@@ -27,7 +27,7 @@ ev = np.linalg.eigvals(A + B @ K)
 sys.exit(0 if max(ev.real) < -1 else 1)
 PY
 
-# A gain bound: ||K|| <= 100, recomputed here from the manifest's K; an impossible one: exit 1, nothing written.
+# A gain bound: ||K|| <= 100, recomputed here from the manifest's K; an impossible one: not established (exit 3), nothing written.
 if "$tfgen" lmi "$src/examples/convex/pendulum.json" --gain-bound 100 --out "$tmp/pg" >"$tmp/lmig.txt" 2>&1 && grep -q "exact LDL^T: holds" "$tmp/lmig.txt"; then ok "lmi pendulum --gain-bound 100"; else bad "lmi gain bound: $(cat "$tmp/lmig.txt")"; fi
 $py - "$tmp/pg/pendulum.json" <<'PY' && ok "gain bound: ||K|| <= 100 (numpy)" || bad "gain bound: ||K||"
 import json, sys, numpy as np
@@ -35,7 +35,7 @@ K = np.array(json.load(open(sys.argv[1]))["controller"]["K"])
 sys.exit(0 if np.linalg.norm(K, 2) <= 100 else 1)
 PY
 "$tfgen" lmi "$src/examples/convex/pendulum.json" --gain-bound 1 --out "$tmp/pg1" >"$tmp/lmig1.txt" 2>&1; rc=$?
-if [ $rc -eq 1 ] && grep -q "no state feedback with decay rate 0 and ||K|| <= 1 exists" "$tmp/lmig1.txt" && [ ! -e "$tmp/pg1" ]; then ok "lmi --gain-bound 1: none exists, exit 1"; else bad "lmi --gain-bound 1: rc=$rc $(cat "$tmp/lmig1.txt")"; fi
+if [ $rc -eq 3 ] && grep -q "no state feedback with decay rate 0 and ||K|| <= 1 found" "$tmp/lmig1.txt" && [ ! -e "$tmp/pg1" ]; then ok "lmi --gain-bound 1: none found, exit 3"; else bad "lmi --gain-bound 1: rc=$rc $(cat "$tmp/lmig1.txt")"; fi
 
 # --- Example 6.4 ---
 if "$tfgen" sos "$src/examples/convex/ex6_4.json" --out "$tmp/s" >"$tmp/sos.txt" 2>&1 && grep -q "^certificate: exact" "$tmp/sos.txt"; then ok "sos ex6_4 exact"; else bad "sos ex6_4: $(cat "$tmp/sos.txt")"; fi
@@ -274,13 +274,13 @@ expect 2 "f\[1\]: f\(0, p\) must be 0" "{$H, \"f\": [\"x2\", \"1 + x1\"], $D}"
 expect 2 "density.b: is not positive definite" "{$H, \"f\": [\"x2\", \"0\"], \"density\": {\"b\": \"x1^2 - x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1]}}}"
 expect 2 "density.alpha: 1 fails the integrability .* smallest integer alpha that passes is 3" "{$H, \"f\": [\"x2 - x1^3 + x1^2\", \"0\"], \"density\": {\"b\": \"3*x1^2 + 2*x1*x2 + 2*x2^2\", \"alpha\": 1, \"c\": {\"degrees\": [1, 2, 3]}}}"
 expect 2 "not valid JSON" "{$H,"
-expect 1 "no controller of this form exists" "{$H, \"f\": [\"x1\", \"0\"], \"density\": {\"b\": \"x1^2 + x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1]}}}"
+expect 3 "CSDP reported the SOS program of the l1 synthesis infeasible \(no exact infeasibility certificate" "{$H, \"f\": [\"x1\", \"0\"], \"density\": {\"b\": \"x1^2 + x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1]}}}"
 expect 2 "lmi.A: must be 2 rows" "{$H, \"f\": [\"x2\", \"0\"], \"lmi\": {\"A\": [[0, 1]], \"B\": [[0], [1]]}}" lmi
 P73='"parameters": {"p": [0.7, 1.3]}, "f": ["p*x2 - x1^3 + x1^2", "0"]'
 expect 2 "parameters.p: lo must be below hi" "{$H, \"parameters\": {\"p\": [1.3, 0.7]}, \"f\": [\"p*x2 - x1^3 + x1^2\", \"0\"], $D}"
 expect 2 "density.b: must not depend on the parameter p" "{$H, $P73, \"density\": {\"b\": \"3*x1^2 + 2*x1*x2 + 2*p*x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1, 2, 3]}}}"
 # q*x1^2 in f puts q*x1^3 in G: no square (x1*q is outside the Newton polytope) and no s_j(x) c_j(q) with s_j quadratic makes it
-expect 1 "no controller of this form exists.*21 constraints" "{$H, \"parameters\": {\"p\": [0.7, 1.3], \"q\": [-1, 1.1]}, \"f\": [\"p*x2 - x1^3 + q*x1^2\", \"0\"], $D}"
+expect 3 "CSDP reported the SOS program of the l1 synthesis infeasible.*21 constraints" "{$H, \"parameters\": {\"p\": [0.7, 1.3], \"q\": [-1, 1.1]}, \"f\": [\"p*x2 - x1^3 + q*x1^2\", \"0\"], $D}"
 expect 2 "density.multipliers: must be .* d even" "{$H, $P73, \"density\": {\"b\": \"3*x1^2 + 2*x1*x2 + 2*x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1, 2, 3]}, \"multipliers\": {\"degree\": 3}}}"
 "$tfgen" sos "$e73" --check "u=-p*x1" >"$tmp/o" 2>"$tmp/e"; rc=$?
 [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/e")" -eq 1 ] && grep -q -- "--check: cannot parse" "$tmp/e" && ok "rc=2 $(cat "$tmp/e")" || bad "--check with p: rc=$rc $(cat "$tmp/e")"
