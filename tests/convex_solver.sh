@@ -29,6 +29,12 @@ if [ $rc -eq 0 ] && grep -q "^certificate: exact" "$tmp/d9.txt"; then ok "degree
 elif [ $rc -eq 3 ] && grep -q "not established: no exactly certified controller found" "$tmp/d9.txt"; then ok "degrees 1..9: not established (exit 3)"
 else bad "degrees 1..9: rc=$rc $(tail -2 "$tmp/d9.txt")"; fi
 
+sed 's/"alpha": 4/"alpha": 7/; s/"degrees": \[1, 2, 3\]/"degrees": [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]/' "$ex64" >"$tmp/d12.json"
+"$tfgen" sos "$tmp/d12.json" --out "$tmp/d12" >"$tmp/d12.txt" 2>&1; rc=$?
+if [ $rc -eq 0 ] && grep -q "^controller: from .*c of degree at most" "$tmp/d12.txt" && grep -q "^certificate: exact" "$tmp/d12.txt" \
+   && "$tfgen" sos --certificate "$tmp/d12/ex6_4.certificate.json" >/dev/null; then ok "degrees 1..12, alpha 7: retried at lower degrees, certified exactly"
+else bad "degrees 1..12: rc=$rc $(grep -v '^G\|^l1\|^retried' "$tmp/d12.txt" | tail -4)"; fi
+
 # --- LMI: decay 20 on the pendulum (scaled and re-centred), checked exactly here:
 # Routh-Hurwitz on det(sI - (A + BK + 20I)) in rationals, A and B the exact Jacobians ---
 if "$tfgen" lmi "$src/examples/convex/pendulum.json" --decay 20 --out "$tmp/l20" >"$tmp/l20.txt" 2>&1 && grep -q "exact LDL^T: holds" "$tmp/l20.txt"
