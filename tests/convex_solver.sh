@@ -124,12 +124,13 @@ printf '%s' "{$H, \"f\": [\"x2\", \"0\"], \"lmi\": {\"A\": [[0, 1], [\"1e300\", 
 bigcheck "^tfgen: error: lmi.A\[1\]\[0\]: the number about 1e300 is outside" lmi "$tmp/biga.json" --out "$tmp/bb"
 
 # --- Signals: SIGTERM / SIGHUP during a solve kill CSDP and remove tfgen-csdp-* ---
-for sig in TERM HUP; do
-  "$tfgen" sos "$ex65" --out "$tmp/sig" >/dev/null 2>&1 &
+# (env --default-signal=INT: a background job of a script starts with SIGINT ignored)
+for sig in TERM HUP INT; do
+  env --default-signal=INT "$tfgen" sos "$ex65" --out "$tmp/sig" >/dev/null 2>&1 &
   pid=$!
   for _ in $(seq 1500); do [ "$(left)" -gt 0 ] && break; sleep 0.02; done
   seen=$(left)
-  kill -s $sig $pid; wait $pid; rc=$?
+  kill -s $sig $pid; wait $pid 2>/dev/null; rc=$?
   sleep 0.1
   if [ "$seen" -gt 0 ] && [ "$(left)" -eq 0 ] && [ $rc -gt 128 ] && ! pgrep -P $pid >/dev/null; then ok "SIG$sig during a solve: rc=$rc, no tfgen-csdp-* left"
   else bad "SIG$sig: seen=$seen left=$(left) rc=$rc"; fi
