@@ -213,7 +213,7 @@ SdpSolution run_child(const Sdp& t) {
   if (!ok) {
     const std::string how = WIFSIGNALED(w) ? fmt::format("was killed by signal {}", WTERMSIG(w))
                                            : fmt::format("exited with code {}", WEXITSTATUS(w));
-    throw std::runtime_error(fmt::format("the SDP solver (CSDP) {} on a problem with {}", how, size_text(t)));
+    throw NotEstablished(fmt::format("the SDP solver (CSDP) {} on a problem with {}", how, size_text(t)));
   }
   return out;
 }

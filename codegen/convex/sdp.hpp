@@ -52,7 +52,7 @@ double at(const BlockValues& X, const Sdp& s, int b, int i, int j);
 // largest entry), solves with CSDP in a child process and unscales. Never
 // exits or prints. Data that is not finite is an InputError; a program
 // without constraints is solved here (X = 0, or unbounded: status 2); a
-// NaN/Inf result is status 9; a crash of the solver is a std::runtime_error;
+// NaN/Inf result is status 9; a crash of the solver is tfgen::NotEstablished;
 // running out of the time budget (set_solver_seconds) kills the child and
 // throws tfgen::NotEstablished naming the limit.
 SdpSolution solve_sdp(const Sdp& sdp);

@@ -148,7 +148,8 @@ bool certify(const Problem& pr, const Terms& ms, const Candidate& cand, int digi
   s.margin = cand.margin;
   s.c_interior = cand.c;
   s.c_exact.clear();
-  for (double v : cand.c) s.c_exact.push_back(round_sig(v, digits));
+  // a coefficient below the coefficient rule's 1e-100 (poly.hpp) is printed as 0
+  for (double v : cand.c) s.c_exact.push_back(std::abs(v) < 1e-100 ? Rational(0) : round_sig(v, digits));
   s.c = c_of(pr, s.support, s.c_exact);
   AffinePoly GF;
   GF.g0 = density_G_fixed(pr, s.c);
