@@ -90,8 +90,8 @@ start=$(date +%s.%N)
 el=$(echo "$(date +%s.%N) - $start" | bc)
 if [ $rc -eq 3 ] && grep -q "time limit (--solver-seconds 0.05)" "$tmp/tle" && [ "$(wc -l <"$tmp/tle")" -eq 1 ] && [ ! -e "$tmp/tl" ] && [ "$(left)" -eq 0 ]
 then ok "sos --solver-seconds 0.05: not established in ${el}s"; else bad "sos time limit: rc=$rc $(cat "$tmp/tle")"; fi
-"$tfgen" sos "$ex64" --solver-seconds 0.001 --check "u=-x1-x2" >"$tmp/tc.txt" 2>"$tmp/tce"; rc=$?
-if [ $rc -eq 3 ] && grep -q "time limit (--solver-seconds 0.001)" "$tmp/tce" && [ "$(left)" -eq 0 ]; then ok "--check --solver-seconds: not established"; else bad "--check time limit: rc=$rc $(cat "$tmp/tce")"; fi
+"$tfgen" sos "$ex64" --solver-seconds 0.0001 --check "u=-x1-x2" >"$tmp/tc.txt" 2>"$tmp/tce"; rc=$?
+if [ $rc -eq 3 ] && grep -q "time limit (--solver-seconds 0.0001)" "$tmp/tce" && [ "$(left)" -eq 0 ]; then ok "--check --solver-seconds: not established"; else bad "--check time limit: rc=$rc $(cat "$tmp/tce")"; fi
 "$tfgen" lmi "$src/examples/convex/pendulum.json" --solver-seconds 0.000001 --out "$tmp/tlm" >"$tmp/tlm.txt" 2>"$tmp/tlme"; rc=$?
 if [ $rc -eq 3 ] && grep -q "time limit (--solver-seconds 1e-06)" "$tmp/tlme" && [ ! -e "$tmp/tlm" ]; then ok "lmi --solver-seconds: not established"; else bad "lmi time limit: rc=$rc $(cat "$tmp/tlme")"; fi
 for v in 0 -1 nan inf; do

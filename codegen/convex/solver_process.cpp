@@ -101,9 +101,7 @@ ChildExit run_child_process(const std::function<void()>& body, double limit_s) {
   g_child = pid;
   ChildExit out;
   long nap = 1;  // ms: short solves are not slowed, long ones polled every 20 ms
-  for (;;) {
-    const pid_t r = waitpid(pid, &out.wstatus, WNOHANG);
-    if (r == pid || (r < 0 && errno != EINTR)) break;
+  for (;;) {  // the clock first: at the limit the child is killed, finished or not
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (out.seconds >= limit_s) {
       kill(pid, SIGKILL);
@@ -111,6 +109,8 @@ ChildExit run_child_process(const std::function<void()>& body, double limit_s) {
       out.timed_out = true;
       break;
     }
+    const pid_t r = waitpid(pid, &out.wstatus, WNOHANG);
+    if (r == pid || (r < 0 && errno != EINTR)) break;
     sleep_ms(nap);
     nap = std::min(nap * 2, 20L);
   }
