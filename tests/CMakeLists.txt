@@ -232,6 +232,9 @@ add_test(NAME convex COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex.sh $<TARGET_FILE
 # --certificate, --check and analyze; every hypothesis of the certificate
 # checker broken in turn; the problem's identity (docs/convex.md).
 add_test(NAME convex_verdicts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_verdicts.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
+# The solver layer: retries, the scaled LMI, not established (exit 3), the
+# time limit, the coefficient rule, scratch directories removed on signals.
+add_test(NAME convex_solver COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_solver.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
 # Output variants of the convex controllers: --lang c, --scalar float, strict
 # compiles, C = C++ bit for bit, float against double, the option rules.
 add_test(NAME convex_variants COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_variants.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
