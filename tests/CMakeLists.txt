@@ -177,6 +177,11 @@ target_compile_definitions(tfgen_runtime_tests PRIVATE
 add_test(NAME runtime COMMAND tfgen_runtime_tests)
 add_test(NAME tfsim_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tfsim_cli.sh $<TARGET_FILE:tfsim> ${CMAKE_CURRENT_SOURCE_DIR}/fake_cxx.sh
   $<TARGET_FILE:tfgen>)
+# The runtimes at their edges: a failure at t = 0 in every runtime, --max-output,
+# --max-wall on the clock, norms over every step, duplicate runs, a header beside
+# another's manifest, an --out that cannot be created, the compile progress line.
+add_test(NAME runtime_edges COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/runtime_edges.sh $<TARGET_FILE:tfsim> $<TARGET_FILE:tfgen>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/tfsim_cache)
 
 # --- Embedded use (issue 6, docs/embedded.md) --------------------------------
 # Controllers generated at build time by tfgen_add_controller (the function

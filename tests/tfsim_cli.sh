@@ -208,8 +208,10 @@ stiff=$OUT/stiff
 run_tfsim --n 4 --rho 4 !--known --plant b0=2,a3=1,a2=0,a1=-1,a0=0.5 --gains kappa=0.5 --integrator adaptive \
   --max-steps 20000 --t-end 30 --out "$stiff"
 check "stopped run exits 1 (got $RC)" [ "$RC" -eq 1 ]
-check "stderr: 'cannot go on: stopped by --max-steps after 20000 steps', the pole (-1.0e+11) and the periods" \
-  grep -q 'cannot go on: stopped by --max-steps after 20000 steps at t = .*pole at -1\.0[0-9]e+11.*explicit method needs h < .*step_rk4 a sampling period below .*--integrator rosenbrock' "$tmp/stderr"
+check "stderr: one short line 'cannot go on: stopped by --max-steps after 20000 steps', the pole (-1.0e+11), the advice" \
+  bash -c "[ \$(wc -l <'$tmp/stderr') -eq 1 ] && [ \$(wc -c <'$tmp/stderr') -le 240 ] && grep -q 'cannot go on: stopped by --max-steps after 20000 steps at t = .*pole at -1\.0[0-9]e+11.*--integrator rosenbrock' '$tmp/stderr'"
+check "summary.json: the diagnosis with the pole and the periods" \
+  grep -q '"diagnosis": "stopped by --max-steps after 20000 steps at t = .*pole at -1\.0[0-9]e+11.*explicit method needs h < .*step_rk4 a sampling period below .*--integrator rosenbrock' "$stiff/summary.json"
 check "summary.json has \"status\": \"stopped\"" summary_has "$stiff/summary.json" status '"stopped"'
 check "summary.json names the fastest pole" grep -q '"abs": 10[0-9]*\.' "$stiff/summary.json"
 # --max-wall: the same loop stops within the limit (1 s here), whatever the method.

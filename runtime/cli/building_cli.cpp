@@ -9,7 +9,9 @@
 
 #include "building/building_sweep.hpp"
 #include "sim/compile.hpp"
+#include "sim/files.hpp"
 #include "sim/manifest.hpp"
+#include "sim/output_limit.hpp"
 #include "sim/parse.hpp"
 #include "sim/progress.hpp"
 #include "sim/shard.hpp"
@@ -46,6 +48,7 @@ void check_header_design(const std::string& header) {
   nlohmann::json man;
   try {
     man = read_manifest(header);
+    check_header_manifest(header, man);
   } catch (const BadInput& e) {
     throw Usage(e.what());
   }
@@ -90,6 +93,8 @@ DIR/report.json, DIR/cases/*.csv and PNG figures (docs/building.md).
   --no-csv               no per-case time histories
   --shard I/N            with --monte-carlo: run only the draws d with d mod N = I - 1 into DIR/shard.json
                          (no report); `tfsim merge` writes the report (docs/scale-out.md)
+  --max-output B         refuse a sweep whose time histories are estimated above B bytes (k, M, G
+                         suffixes; default 2G; 0: no limit)
   --quiet                print nothing on success
   --help                 this text
 )";
@@ -138,6 +143,7 @@ struct Args {
   int monte_carlo = 0, threads = 0, substeps = 0;
   double spread = 0.2, n_exp = 1, pole = 60, gamma = 30, Gamma = 30, sigma_t = 40, sigma_r = 40;
   double u_unit = 0, m_theta = 0, m_rho = 0, h_lambda = 2;
+  double max_output = kDefaultMaxOutput;
   bool no_plots = false, no_csv = false, quiet = false, help = false;
   std::size_t intervals = 0;  // parameters --interval sets (of 8)
   Shard shard;                // --shard I/N: the Monte Carlo's draws d with d mod N = I - 1
@@ -211,7 +217,8 @@ Args parse(int argc, char** argv) {
     static const char* with_value[] = {"--record", "--synthetic-seed", "--coords", "--gains", "--out", "--monte-carlo",
                                        "--seed", "--spread", "--n-exp", "--filter-pole", "--k", "--d-rule", "--gamma",
                                        "--Gamma", "--sigma-s", "--u-unit", "--m-theta", "--m-rho", "--substeps",
-                                       "--h-lambda", "--threads", "--header", "--cache", "--cxx", "--interval", "--shard"};
+                                       "--h-lambda", "--threads", "--header", "--cache", "--cxx", "--interval", "--shard",
+                                       "--max-output"};
     bool known = false;
     for (const char* w : with_value) known = known || opt == w;
     if (!known) throw Usage("unknown option " + opt + " (see --help)");
@@ -270,6 +277,11 @@ Args parse(int argc, char** argv) {
   get("--m-theta", a.m_theta, pos);
   get("--m-rho", a.m_rho, pos);
   get("--h-lambda", a.h_lambda, pos);
+  if (seen.count("--max-output")) try {
+      a.max_output = parse_output_limit(seen["--max-output"]);
+    } catch (const BadInput& e) {
+      throw Usage(e.what());
+    }
   if (seen.count("--shard")) try {
       a.shard = parse_shard(seen["--shard"]);
     } catch (const BadInput& e) {
@@ -439,6 +451,16 @@ int run(const Args& a, const std::string& prog, const std::string& command, cons
     gm = synthetic_record(a.synthetic_seed);
   }
 
+  // The time histories (cases/*.csv), refused above --max-output before anything runs.
+  if (b.keep_history) try {
+      const double cases = static_cast<double>(so.coords.size() * (so.gains.size() + 1));
+      check_output_size(cases * csv_bytes(static_cast<double>(gm.acc.size()), static_cast<double>(history_columns().size())),
+                        a.max_output, fmt::format("{:g} time histories of {} rows", cases, gm.acc.size()),
+                        "a shorter record, fewer --gains or --no-csv");
+    } catch (const BadInput& e) {
+      throw Usage(e.what());
+    }
+
   Controller ctl;
   std::string source;
   if (!a.header.empty()) {
@@ -446,6 +468,7 @@ int run(const Args& a, const std::string& prog, const std::string& command, cons
     CompileOptions co;
     co.cache_dir = a.cache;
     co.cxx = a.cxx;
+    co.progress = !a.quiet;
     const LoadResult lr = load_controller(a.header, co);
     ctl = lr.controller;
     source = fmt::format("{} loaded at run time from {} ({})", ctl.name, fs::absolute(a.header).string(),
@@ -462,6 +485,11 @@ int run(const Args& a, const std::string& prog, const std::string& command, cons
   }
   const BuildingController& bc = *bc_;
 
+  try {
+    create_output_dir(a.out, "--out");
+  } catch (const BadInput& e) {
+    throw Usage(e.what());
+  }
   SweepReportInfo info;
   info.command = command;
   info.record_path = a.record;
@@ -527,6 +555,9 @@ int building_main(int argc, char** argv, const ShardSet* merged) {
   } catch (const Usage& e) {
     std::fprintf(stderr, "%s: error: %s\n", prog.c_str(), e.what());
     return 2;
+  } catch (const fs::filesystem_error& e) {
+    std::fprintf(stderr, "%s: error: %s\n", prog.c_str(), io_message(e).c_str());
+    return 1;
   } catch (const std::exception& e) {
     // A malformed record (read_at2: "PATH:LINE: ...") is bad input too.
     const std::string msg = e.what();

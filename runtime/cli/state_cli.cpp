@@ -11,7 +11,9 @@
 #include "emit/write.hpp"
 #include "sim/compile.hpp"
 #include "sim/csv_writer.hpp"
+#include "sim/files.hpp"
 #include "sim/manifest.hpp"
+#include "sim/output_limit.hpp"
 #include "sim/parse.hpp"
 #include "sim/progress.hpp"
 #include "state/study.hpp"
@@ -41,8 +43,42 @@ struct Args {
   int per_side = 8, threads = 0;
   long long samples = 1000;
   std::uint64_t seed = 1;
+  double max_output = kDefaultMaxOutput;
   bool no_plots = false, quiet = false, linearised = false;
 };
+
+// Numbers on the command line alone (before the problem file is read).
+void check_values(const Args& a) {
+  if (!(a.t_end >= 0) || !std::isfinite(a.t_end)) throw BadInput("--t-end must be a finite number > 0");
+  if (!(a.dt > 0) || !std::isfinite(a.dt) || !(a.sample > 0) || !std::isfinite(a.sample))
+    throw BadInput("--dt and --sample must be finite and > 0");
+  if (!(a.rtol > 0) || !(a.atol > 0)) throw BadInput("--rtol and --atol must be > 0");
+  if (!(a.bound > 0) || !std::isfinite(a.bound)) throw BadInput("--bound must be a finite number > 0");
+  if (!(a.tol > 0) || !(a.tol < a.bound)) throw BadInput("--tol must be > 0 and below --bound");
+  // The step is the step: --sample is a whole number of RK4 steps of --dt (as in tfsim).
+  if (a.integrator == "rk4")
+    if (const std::string e = rk4_sample_mismatch(a.sample, a.dt); !e.empty()) throw BadInput(e);
+}
+
+// Every initial state lies within --bound: a run from outside it would stop
+// at its first sample.
+void check_initial_states(const std::vector<std::vector<double>>& x0s, double bound) {
+  for (const auto& x : x0s)
+    if (const double nx = state::norm(x.data(), static_cast<int>(x.size())); !(nx <= bound))
+      throw BadInput(fmt::format("--x0 {}: |x(0)| = {:.6g} is beyond --bound {:g} (the run would stop at t = 0)",
+                                 fmt::join(x, ","), nx, bound));
+}
+
+// The size the trajectories and the portraits will write, refused above
+// --max-output before anything is written (the basin writes a row per sample).
+void check_output(const Args& a, const convex::Problem& pr, std::size_t x0s, std::size_t ps, double t_end) {
+  const double rows = sample_rows(t_end, a.sample);
+  const double columns = 1 + pr.n() + pr.inputs.size() + 2;  // t, x, u, the certificate columns
+  double bytes = 0;
+  if (!a.portrait.empty() || a.basin.empty()) bytes += static_cast<double>(x0s * ps) * csv_bytes(rows, columns);
+  if (!a.portrait.empty()) bytes += static_cast<double>(4 * a.per_side * ps) * csv_bytes(rows, 2);
+  check_output_size(bytes, a.max_output, fmt::format("{} trajectories of {:.3g} rows", x0s * ps, rows));
+}
 
 // "NAME=LO:HI,..." over the states: (index, lo, hi) in the order given.
 std::vector<std::tuple<int, double, double>> ranges(const std::string& text, const std::vector<std::string>& states,
@@ -140,7 +176,10 @@ nlohmann::ordered_json settings_json(const Args& a, const RunSettings& rs, int t
 // The plant generated from the problem file and the controller, both compiled through the cache.
 state::System load_system(const Args& a, const convex::Problem& pr, const fs::path& out, std::string& controller) {
   json man;
-  if (!a.controller.empty()) man = read_manifest(a.controller);
+  if (!a.controller.empty()) {
+    man = read_manifest(a.controller);
+    check_header_manifest(a.controller, man, "--controller");
+  }
   convex::PlantCode pc;
   try {
     pc = convex::plant_code(pr, man);
@@ -149,7 +188,7 @@ state::System load_system(const Args& a, const convex::Problem& pr, const fs::pa
   }
   write_atomically((out / "plant").string(), {{pc.name + ".hpp", pc.header}});
   CompileOptions co;
-  co.cache_dir = a.cache, co.cxx = a.cxx;
+  co.cache_dir = a.cache, co.cxx = a.cxx, co.progress = !a.quiet;
   Controller plant = load_controller((out / "plant" / (pc.name + ".hpp")).string(), co).controller;
   std::optional<Controller> ctl;
   controller = "none (the system has no inputs)";
@@ -328,12 +367,15 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
     if (a.samples < 1) throw BadInput("--samples must be at least 1");
   }
   st.samples = a.samples, st.seed = a.seed;
+  const RunSettings rs = run_settings(a, pr);
+  if (!a.portrait.empty() || a.basin.empty()) check_initial_states(x0s, rs.bound);
+  check_output(a, pr, x0s.size(), ps.size(), rs.integ.t_end);
   for (const auto& w : st.warnings) std::fprintf(stderr, "tfsim state: warning: %s\n", w.c_str());
 
+  create_output_dir(out, "--out");
   std::string controller;  // load_system writes OUT/plant, once the controller is known to fit
   state::System sys = load_system(a, pr, out, controller);
   st.system = &sys, st.controller = controller;
-  const RunSettings rs = run_settings(a, pr);
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   st.settings = settings_json(a, rs, threads);
   fs::create_directories(out);
@@ -390,6 +432,10 @@ int state_main(int argc, char** argv, const ShardSet* merged) {
   app.add_option("--threads", a.threads, "basin: threads (default: every core)");
   auto* shard = app.add_option("--shard", a.shard, "basin: I/N, run the I-th of N slices of the samples into OUT/shard.json; then "
                                      "`tfsim merge` (docs/scale-out.md)");
+  std::string max_output;
+  auto* max_out = app.add_option("--max-output", max_output,
+                                 "refuse a run whose output is estimated above this many bytes (k, M, G suffixes; "
+                                 "default 2G; 0: no limit)");
   app.add_flag("--linearised", a.linearised, "simulate the linearisation x' = Ax + Bu at 0 instead (Figure 6.2)");
   app.add_flag("--no-plots", a.no_plots, "skip the PNG figures");
   app.add_flag("--quiet", a.quiet, "print nothing on success");
@@ -398,6 +444,8 @@ int state_main(int argc, char** argv, const ShardSet* merged) {
   app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
   if (const int rc = parse_command_line(app, argc, argv, "tfsim state"); rc >= 0) return rc;
   try {
+    if (max_out->count() > 0) a.max_output = parse_output_limit(max_output);
+    check_values(a);
     SweepPlan plan;
     plan.merged = merged;
     if (shard->count() > 0) {
@@ -409,6 +457,9 @@ int state_main(int argc, char** argv, const ShardSet* merged) {
   } catch (const BadInput& e) {
     std::fprintf(stderr, "tfsim state: error: %s\n", e.what());
     return 2;
+  } catch (const fs::filesystem_error& e) {
+    std::fprintf(stderr, "tfsim state: error: %s\n", io_message(e).c_str());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tfsim state: error: %s\n", e.what());
     return 1;

@@ -10,6 +10,8 @@
 #include "cli/strict_cli.hpp"
 #include "cli/parse_cli.hpp"
 #include "report/session.hpp"
+#include "sim/files.hpp"
+#include "sim/output_limit.hpp"
 #include "sim/parse.hpp"
 #include "sim/shard.hpp"
 #include "tfloop/case.hpp"
@@ -78,14 +80,9 @@ void check_values(const Args& a) {
   if (a.integrator != "rk4" && a.integrator != "adaptive" && a.integrator != "rosenbrock" && a.integrator != "auto")
     throw BadInput("--integrator must be auto, adaptive, rosenbrock or rk4");
   if (a.max_steps < 0 || !(a.max_wall >= 0)) throw BadInput("--max-steps and --max-wall must be >= 0 (0: no limit)");
-  if (a.integrator == "rk4") {
-    // The step is the step: --sample is a whole number of steps of --dt.
-    const double r = a.sample / a.dt, whole = std::max(1.0, std::round(r));
-    if (std::fabs(r - whole) > 1e-9 * whole)
-      throw BadInput(fmt::format("--sample {} is not a whole number of RK4 steps of --dt {}: give --sample {} or a --dt "
-                                 "that divides it",
-                                 a.sample, a.dt, whole * a.dt));
-  }
+  // The step is the step: --sample is a whole number of steps of --dt.
+  if (a.integrator == "rk4")
+    if (const std::string e = rk4_sample_mismatch(a.sample, a.dt); !e.empty()) throw BadInput(e);
   if (!(a.bound > 0) || !std::isfinite(a.bound)) throw BadInput("--bound must be a finite number > 0");
   if (a.tail_from && (!(*a.tail_from >= 0) || !(*a.tail_from <= a.t_end)))
     throw BadInput("--tail-from must lie in [0, --t-end]");
@@ -110,7 +107,11 @@ struct Generation {
 };
 
 ControllerSource controller_source(const Args& a, Generation& gen) {
-  if (!a.header.empty()) return source_from_manifest(a.header, read_manifest(a.header));
+  if (!a.header.empty()) {
+    json man = read_manifest(a.header);
+    check_header_manifest(a.header, man);  // a header beside another's manifest runs with the wrong slots
+    return source_from_manifest(a.header, std::move(man));
+  }
   if (a.n == 0 || (a.rho == 0 && a.m < 0)) throw BadInput("give --n and --rho or --m (or --header)");
   try {
     gen.spec = tfgen::make_spec(a.n, a.m >= 0 ? a.n - a.m : a.rho, a.known, tfgen::DesignKind::Ideal, a.name);
@@ -122,6 +123,18 @@ ControllerSource controller_source(const Args& a, Generation& gen) {
   gen.files = tfgen::generate(*gen.spec, opt);
   const std::string header = (fs::path(a.out) / "controller" / gen.files->header_file).string();
   return source_from_manifest(header, json::parse(gen.files->manifest));
+}
+
+// The size the runs will write (trajectory.csv, and the report's
+// sensitivity.csv), refused above --max-output before anything is written.
+void check_output(const Args& a, const Setup& su, const SweepPlan& plan) {
+  const int n = su.src.n, rho = n - su.src.m, q = static_cast<int>(su.src.unknown.size());
+  double columns = 4 + (3 * n + q + 1) + rho + 1 + rho;  // t, y, yr, u, the loop's states, z, V, yr[j]
+  if (!a.report.empty()) columns += static_cast<double>(su.src.shape.in.size()) + 4;  // sensitivity.csv
+  const double runs = static_cast<double>(su.plants.size() * su.gains.size()) / (plan.shard.given ? plan.shard.count : 1);
+  const double rows = sample_rows(a.t_end, a.sample);
+  check_output_size(runs * csv_bytes(rows, columns), a.max_output,
+                    fmt::format("{:g} run(s) of {:.3g} rows of {:g} numbers", std::ceil(runs), rows, columns));
 }
 
 void write_controller(const Args& a, const Generation& gen) {
@@ -164,10 +177,13 @@ int run(const Args& a, const SweepCommand& sweep, const SweepPlan& plan) {
   const Setup su = prepare(a, controller_source(a, gen));
   const bool report = !a.report.empty();
   if (report) check_report(a.rr, su);
+  check_output(a, su, plan);
+  create_output_dir(a.out, "--out");
   write_controller(a, gen);
   CompileOptions co;
   co.cache_dir = a.cache;
   co.cxx = a.cxx;
+  co.progress = !a.quiet;  // a line while the compiler runs, on a terminal only
   const std::optional<LoadResult> loaded = load(a, su, co);
   if (!loaded) return 1;
   std::unique_ptr<SensitivitySession> session;
@@ -292,6 +308,10 @@ int tfsim_main(int argc, char** argv, const ShardSet* merged) {
                  "(with the exact Jacobian) or rk4 (fixed step)");
   app.add_option("--max-steps", a.max_steps, "stop a run after this many steps, with a diagnosis (default 5e6; 0: none)");
   app.add_option("--max-wall", a.max_wall, "stop a run after this many seconds of wall time (default 60; 0: none)");
+  std::string max_output;
+  auto* max_out = app.add_option("--max-output", max_output,
+                                 "refuse a command whose output is estimated above this many bytes (k, M, G suffixes; "
+                                 "default 2G; 0: no limit)");
   app.add_option("--dt", a.dt, "RK4 step (--sample must be a whole number of it); first step of the adaptive method (default 1e-3)");
   app.add_option("--rtol", a.rtol, "adaptive: relative tolerance (default 1e-9)");
   app.add_option("--atol", a.atol, "adaptive: absolute tolerance (default 1e-12)");
@@ -313,6 +333,12 @@ int tfsim_main(int argc, char** argv, const ShardSet* merged) {
   app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
   if (const int rc = parse_command_line(app, argc, argv, "tfsim"); rc >= 0) return rc;
   if (tail->count() > 0) a.tail_from = tail_from;
+  try {
+    if (max_out->count() > 0) a.max_output = parse_output_limit(max_output);
+  } catch (const BadInput& e) {
+    std::fprintf(stderr, "tfsim: error: %s\n", e.what());
+    return 2;
+  }
   for (const CLI::Option* o : app.get_options())
     if (o->count() > 0) a.given.insert(o->get_name());
   a.rr.command = command_line("tfsim", argc, argv);
@@ -324,6 +350,9 @@ int tfsim_main(int argc, char** argv, const ShardSet* merged) {
   } catch (const BadInput& e) {
     std::fprintf(stderr, "tfsim: error: %s\n", e.what());
     return 2;
+  } catch (const fs::filesystem_error& e) {
+    std::fprintf(stderr, "tfsim: error: %s\n", io_message(e).c_str());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tfsim: error: %s\n", e.what());
     return 1;

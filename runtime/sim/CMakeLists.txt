@@ -2,7 +2,7 @@
 add_library(tfgen_sim STATIC
   controller.cpp   # a controller as the runtime sees it (slots, eval)
   compile.cpp      # compile a header into a shared object, load it, cache it
-  manifest.cpp     # the manifest beside a header, read before compiling
+  manifest.cpp     # the manifest beside a header, read before compiling, checked against it
   integrate.cpp    # RK4 / Dormand–Prince on a sample grid
   csv_writer.cpp   # CSV rows formatted on a second thread
   progress.cpp     # the progress line on a terminal

@@ -2,6 +2,8 @@
 #include "sim/compile.hpp"
 
 #include "sim/hash.hpp"
+#include "sim/output_limit.hpp"
+#include "sim/progress.hpp"
 
 #include <dlfcn.h>
 #include <fcntl.h>
@@ -125,8 +127,24 @@ std::string compiler_of(const CompileOptions& opt) {
 
 // Runs `cxx -std=c++17 FLAGS -fPIC -shared -o TMP.so shim.cpp` in dir without
 // a shell, output to compile.log, then renames TMP.so to NAME.so.
-void run_compiler(const std::string& cxx, const std::vector<std::string>& flags,
-                  const fs::path& dir, const std::string& name) {
+// Waits for the compiler `pid`; with a progress line ("compiling NAME (SIZE
+// header): 12 s so far") when `progress` shows, polling every 50 ms.
+int wait_compiler(pid_t pid, Progress& progress, const std::string& what) {
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, progress.enabled() ? WNOHANG : 0);
+    if (r == pid) return status;
+    if (r < 0 && errno != EINTR) fail(std::string("waitpid failed: ") + std::strerror(errno));
+    if (r == 0) {
+      progress.note(what);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+}
+
+void run_compiler(const std::string& cxx, const CompileOptions& opt, const fs::path& dir, const std::string& name,
+                  std::size_t header_bytes) {
+  const std::vector<std::string>& flags = opt.flags;
   const std::string tag = unique_tag();
   const fs::path so = dir / (name + ".so"), tmp_so = dir / (name + ".so.tmp." + tag);
   fs::path log = dir / "compile.log";
@@ -152,9 +170,8 @@ void run_compiler(const std::string& cxx, const std::vector<std::string>& flags,
     fs::remove(tmp_log, ec);
     fail("cannot run compiler '" + cxx + "': " + std::strerror(rc));
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) fail(std::string("waitpid failed: ") + std::strerror(errno));
+  Progress progress(opt.progress && progress_terminal(), "compiling " + name, 0);
+  const int status = wait_compiler(pid, progress, fmt::format("{} header, {}", human_bytes(static_cast<double>(header_bytes)), cxx));
 
   fs::rename(tmp_log, log, ec);
   if (ec) log = tmp_log;
@@ -239,7 +256,7 @@ LoadResult load_controller(const std::string& header_path, const CompileOptions&
     write_atomic(dir / (name + ".hpp"), text);
     write_atomic(dir / "shim.cpp", shim);
     const auto t0 = std::chrono::steady_clock::now();
-    run_compiler(cxx, opt.flags, dir, name);
+    run_compiler(cxx, opt, dir, name, text.size());
     r.compile_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }

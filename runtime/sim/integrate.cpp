@@ -37,6 +37,14 @@ SampleGrid::SampleGrid(double sample, double t_end) : sample_(sample), t_end_(t_
   if (!partial_) t_end_ = whole * sample;
 }
 
+std::string rk4_sample_mismatch(double sample, double dt) {
+  const double r = sample / dt, whole = std::max(1.0, std::round(r));
+  if (std::fabs(r - whole) <= 1e-9 * whole) return "";
+  return fmt::format("--sample {} is not a whole number of RK4 steps of --dt {}: give --sample {} or a --dt that "
+                     "divides it",
+                     sample, dt, whole * dt);
+}
+
 namespace {
 
 // Flush-to-zero and denormals-are-zero for the duration of a run: decaying
@@ -60,61 +68,85 @@ bool all_finite(const State& x) {
   return true;
 }
 
+// --max-steps and --max-wall. The steps are counted after every step; the
+// wall clock is read after every step and after every sample (a read costs
+// tens of nanoseconds, a step microseconds), so neither long steps nor a
+// dense sampling can carry a run past --max-wall.
+class Limits {
+ public:
+  explicit Limits(const IntegratorOptions& opt) : opt_(opt), start_(std::chrono::steady_clock::now()) {}
+  // After a step: true when the run must stop; records where in res.
+  bool reached(IntegrationResult& res, double t, double h, const State& x) const {
+    if (opt_.max_steps > 0 && res.steps >= opt_.max_steps) return record(res, "max_steps", t, h, x);
+    return wall(res, t, h, x);
+  }
+  // After a sample: --max-wall alone.
+  bool wall(IntegrationResult& res, double t, double h, const State& x) const {
+    if (!(opt_.max_wall > 0) ||
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() <= opt_.max_wall)
+      return false;
+    return record(res, "max_wall", t, h, x);
+  }
+
+ private:
+  static bool record(IntegrationResult& res, const char* which, double t, double h, const State& x) {
+    res.limit_reached = true;
+    res.limit = which;
+    res.t_limit = t, res.h_limit = h, res.x_limit = x;
+    return true;
+  }
+  const IntegratorOptions& opt_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// How an RK4 segment ended: at its target, at a non-finite state (visited
+// by the caller), or stopped (a limit or the step observer).
+enum class Segment { Done, Blown, Stopped };
+
+// What follows every accepted step: progress, the step observer, the limits.
+Segment after_step(const IntegratorOptions& opt, IntegrationResult& res, const Limits& limits, const State& s,
+                   double t, double h, int progress_every) {
+  if (opt.progress && (res.steps % progress_every) == 0) opt.progress(t, res.steps, h);
+  if (!all_finite(s)) return Segment::Blown;
+  if (opt.on_step && !opt.on_step(s, t)) return Segment::Stopped;
+  return limits.reached(res, t, h, s) ? Segment::Stopped : Segment::Done;
+}
+
 // RK4 from `t` to `target`: steps of dt, the last one shortened to land on
 // target (the grid's segments are whole numbers of dt but for the last).
-// Stops early at the first non-finite state; returns the time reached.
+// `t` becomes the time reached.
 template <class System>
-double rk4_segment(odeint::runge_kutta4<State>& stepper, System& system, State& s, double t, double target, double dt,
-                   IntegrationResult& res, const ProgressFn& progress) {
-  const double t_seg = t;
+Segment rk4_segment(odeint::runge_kutta4<State>& stepper, System& system, State& s, double& t, double target,
+                    const IntegratorOptions& opt, IntegrationResult& res, const Limits& limits) {
+  const double t_seg = t, dt = opt.dt;
   const long long full = std::llround(std::floor((target - t_seg) / dt + 1e-9));
   for (long long j = 0; j < full; ++j) {
     stepper.do_step(system, s, t_seg + j * dt, dt);
     ++res.steps;
-    if (progress && (res.steps & 255) == 0) progress(t_seg + (j + 1) * dt, res.steps, dt);
-    if (!all_finite(s)) return t_seg + (j + 1) * dt;
+    t = j + 1 == full && target - (t_seg + full * dt) <= 1e-9 * dt ? target : t_seg + (j + 1) * dt;
+    if (const Segment e = after_step(opt, res, limits, s, t, dt, 256); e != Segment::Done) return e;
   }
   const double rest = target - (t_seg + full * dt);
   if (rest > 1e-9 * dt) {
     stepper.do_step(system, s, t_seg + full * dt, rest);
     ++res.steps;
     res.last_step = rest;
+    t = target;
+    return after_step(opt, res, limits, s, t, rest, 256);
   }
-  return target;
+  t = target;
+  return Segment::Done;
 }
-
-// --max-steps and --max-wall: checked after every step (the clock every 64th time).
-class Limits {
- public:
-  explicit Limits(const IntegratorOptions& opt) : opt_(opt), start_(std::chrono::steady_clock::now()) {}
-  // True when the run must stop; records where in res.
-  bool reached(IntegrationResult& res, double t, double h, const State& x) {
-    const char* which = nullptr;
-    if (opt_.max_steps > 0 && res.steps >= opt_.max_steps) which = "max_steps";
-    else if (opt_.max_wall > 0 && (++calls_ & 63) == 0 &&
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() > opt_.max_wall)
-      which = "max_wall";
-    if (!which) return false;
-    res.limit_reached = true;
-    res.limit = which;
-    res.t_limit = t, res.h_limit = h, res.x_limit = x;
-    return true;
-  }
-
- private:
-  const IntegratorOptions& opt_;
-  std::chrono::steady_clock::time_point start_;
-  long long calls_ = 0;
-};
 
 template <class System>
 void integrate_rk4(System& system, State& s, const IntegratorOptions& opt, const SampleGrid& grid, const Visit& visit,
-                   IntegrationResult& res, Limits& limits) {
+                   IntegrationResult& res, const Limits& limits) {
   odeint::runge_kutta4<State> stepper;
   for (long long k = 1; k <= grid.last(); ++k) {
-    const double t = rk4_segment(stepper, system, s, grid.time(k - 1), grid.time(k), opt.dt, res, opt.progress);
-    if (!visit(s, t)) return;  // a non-finite state is visited at the step's time
-    if (limits.reached(res, t, opt.dt, s)) return;
+    double t = grid.time(k - 1);
+    const Segment e = rk4_segment(stepper, system, s, t, grid.time(k), opt, res, limits);
+    if (e == Segment::Stopped) return;
+    if (!visit(s, t) || e == Segment::Blown) return;  // a non-finite state is visited at the step's time
   }
 }
 
@@ -152,7 +184,7 @@ class StiffnessTest {
 // for the stiff method (s, t0, k are then where to go on from).
 template <class System>
 bool integrate_adaptive(System& system, State& s, double& t0, long long& k, const IntegratorOptions& opt,
-                        const SampleGrid& grid, const Visit& visit, IntegrationResult& res, Limits& limits) {
+                        const SampleGrid& grid, const Visit& visit, IntegrationResult& res, const Limits& limits) {
   auto dense = odeint::make_dense_output(opt.atol, opt.rtol, odeint::runge_kutta_dopri5<State>());
   dense.initialize(s, t0, opt.dt);
   StiffnessTest test(opt);
@@ -161,17 +193,20 @@ bool integrate_adaptive(System& system, State& s, double& t0, long long& k, cons
     while (k <= grid.last()) {
       dense.do_step(system);
       ++res.steps;
-      if (opt.progress && (res.steps & 255) == 0)
-        opt.progress(dense.current_time(), res.steps, dense.current_time_step());
+      const double t = dense.current_time(), h = dense.current_time_step();
       const bool ok = all_finite(dense.current_state());
       // Visit every grid time the step covered (a blown-up step: its own time).
-      while (k <= grid.last() && (grid.time(k) <= dense.current_time() || !ok)) {
+      while (k <= grid.last() && (grid.time(k) <= t || !ok)) {
         if (ok) dense.calc_state(grid.time(k), x);
         else x = dense.current_state();
-        if (!visit(x, ok ? grid.time(k) : dense.current_time())) return false;
+        if (!visit(x, ok ? grid.time(k) : t)) return false;
+        if (limits.wall(res, grid.time(k), h, x)) return false;
         ++k;
       }
-      if (limits.reached(res, dense.current_time(), dense.current_time_step(), dense.current_state())) return false;
+      // The step itself, when it ends within the run (the last one may overshoot t_end).
+      if (t <= grid.time(grid.last()) && after_step(opt, res, limits, dense.current_state(), t, h, 256) != Segment::Done)
+        return false;
+      if (t > grid.time(grid.last()) && limits.reached(res, t, h, dense.current_state())) return false;
       if (ok && test.stiff(res, dense.current_state(), dense.current_time(), dense.current_time_step())) {
         s = dense.current_state(), t0 = dense.current_time();
         return true;
@@ -194,7 +229,7 @@ using UMat = ublas::matrix<double>;
 // Rosenbrock 4(3) with dense output from (t0, s) and grid index k, fed the
 // exact Jacobian.
 void integrate_rosenbrock(const Rhs& f, State& s, double t0, long long k, const IntegratorOptions& opt,
-                          const SampleGrid& grid, const Visit& visit, IntegrationResult& res, Limits& limits) {
+                          const SampleGrid& grid, const Visit& visit, IntegrationResult& res, const Limits& limits) {
   const std::size_t n = s.size();
   State J(n * n), dfdt(n);
   auto sys = [&f](const UVec& x, UVec& dx, double t) { f(&x[0], t, &dx[0]); };
@@ -215,17 +250,18 @@ void integrate_rosenbrock(const Rhs& f, State& s, double t0, long long k, const 
     while (k <= grid.last()) {
       dense.do_step(std::make_pair(sys, jac));
       ++res.steps, ++res.stiff_steps;
-      if (opt.progress && (res.steps & 15) == 0)
-        opt.progress(dense.current_time(), res.steps, dense.current_time_step());
+      const double t = dense.current_time(), h = dense.current_time_step();
       to_state(dense.current_state());
       const bool ok = all_finite(x);
-      while (k <= grid.last() && (grid.time(k) <= dense.current_time() || !ok)) {
+      while (k <= grid.last() && (grid.time(k) <= t || !ok)) {
         if (ok) dense.calc_state(grid.time(k), xs), to_state(xs);
-        if (!visit(x, ok ? grid.time(k) : dense.current_time())) return;
+        if (!visit(x, ok ? grid.time(k) : t)) return;
+        if (limits.wall(res, grid.time(k), h, x)) return;
         ++k;
       }
       to_state(dense.current_state());
-      if (limits.reached(res, dense.current_time(), dense.current_time_step(), x)) return;
+      if (t <= grid.time(grid.last()) && after_step(opt, res, limits, x, t, h, 16) != Segment::Done) return;
+      if (t > grid.time(grid.last()) && limits.reached(res, t, h, x)) return;
     }
   } catch (const odeint::step_adjustment_error& e) {
     res.step_collapsed = true;
@@ -247,8 +283,8 @@ IntegrationResult integrate(const Rhs& f, State s, const IntegratorOptions& opt,
   if ((opt.method == Method::Rosenbrock || opt.method == Method::Auto) && !opt.jacobian)
     throw std::invalid_argument(std::string("integrate: the ") + method_name(opt.method) + " method needs the Jacobian");
   res.used = opt.method == Method::Auto ? Method::Adaptive : opt.method;
+  const Limits limits(opt);
   if (!visit(s, 0.0)) return res;
-  Limits limits(opt);
   double t0 = 0;
   long long k = 1;
   if (opt.method == Method::RK4) integrate_rk4(system, s, opt, grid, visit, res, limits);

@@ -24,6 +24,11 @@ const char* method_name(Method m);
 // reached, the steps taken and the current step size.
 using ProgressFn = std::function<void(double t, long long steps, double h)>;
 
+// Called after every accepted step that ends at or before t_end, with the
+// state and the time it reached, so that norms and bounds see every step,
+// not only the samples; returns false to stop the run.
+using StepFn = std::function<bool(const std::vector<double>& x, double t)>;
+
 // J = ∂f/∂x (row-major, n × n) and dfdt = ∂f/∂t at (x, t).
 using JacobianFn = std::function<void(const double* x, double t, double* J, double* dfdt)>;
 
@@ -31,12 +36,15 @@ struct IntegratorOptions {
   Method method = Method::Adaptive;
   JacobianFn jacobian;   // Rosenbrock and Auto need it
   long long max_steps = 0;  // stop after this many steps (0: no limit)
-  double max_wall = 0;      // stop after this many seconds of wall time (0: no limit)
+  double max_wall = 0;      // stop after this many seconds of wall time (0: no limit), read on the
+                            // clock after every step and every sample
+
   double t_end = 20.0;   // honoured exactly
   double dt = 1e-3;      // RK4 step; initial step of the adaptive method
   double rtol = 1e-9, atol = 1e-12;
   double sample = 0.01;  // visit interval (for RK4 a whole number of steps: the caller checks)
   ProgressFn progress;   // optional
+  StepFn on_step;        // optional: every accepted step
 };
 
 // The visit times: 0, sample, 2 sample, ... up to t_end, and t_end itself
@@ -51,6 +59,10 @@ struct SampleGrid {
   long long last_;
   bool partial_;
 };
+
+// RK4 takes steps of exactly dt, so the sample must be a whole number of
+// them: the one-line refusal naming --sample and --dt, or "" when it is.
+std::string rk4_sample_mismatch(double sample, double dt);
 
 // dx = f(x, t).
 using Rhs = std::function<void(const double* x, double t, double* dx)>;

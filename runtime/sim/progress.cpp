@@ -42,4 +42,11 @@ void Progress::items(long long done, long long total, const char* what) {
   std::fflush(stderr);
 }
 
+void Progress::note(const std::string& what) {
+  if (!due()) return;
+  std::fprintf(stderr, "\r\033[K%s: %s, %.0f s so far", label_.c_str(), what.c_str(),
+               std::chrono::duration<double>(last_ - start_).count());
+  std::fflush(stderr);
+}
+
 }  // namespace tfgen::rt

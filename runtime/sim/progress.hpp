@@ -21,6 +21,9 @@ class Progress {
   void operator()(double t, long long steps, double h);
   // For sweeps: "LABEL: 37 of 200 cases, 12 s so far".
   void items(long long done, long long total, const char* what);
+  // Anything else: "LABEL: WHAT, 12 s so far" (the compiler at work).
+  void note(const std::string& what);
+  bool enabled() const { return enabled_; }
 
  private:
   bool enabled_;

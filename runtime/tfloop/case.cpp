@@ -126,8 +126,10 @@ json summary_json(const SimRequest& req, const Setup& su, const LoadResult& load
   for (const Bound& x : c.stats.bounds(loop))
     if (!x.holds()) b["violated"].push_back(x.key);
   sum["status"] = run_status(c.res, b);
-  if (!c.res.finished)
+  if (!c.res.finished) {
     sum["divergence"] = {{"t", c.res.failed_time}, {"signal", c.res.failed_signal}, {"message", c.res.failure}};
+    if (!c.diagnosis.empty()) sum["divergence"]["diagnosis"] = c.diagnosis;
+  }
   return sum;
 }
 
@@ -166,7 +168,7 @@ void print_case(const fs::path& dir, const ClosedLoop& loop, const CaseResult& c
 int report_outcome(const fs::path& dir, const CaseResult& c) {
   const std::string status = c.summary["status"];
   if (status == "stopped") {
-    std::fprintf(stderr, "tfsim: cannot go on: %s (output so far kept in %s)\n", c.res.failure.c_str(),
+    std::fprintf(stderr, "tfsim: cannot go on: %s (details: %s/summary.json)\n", c.res.failure.c_str(),
                  dir.string().c_str());
     return 1;
   }
@@ -213,9 +215,11 @@ void integrate(const SimRequest& req, ClosedLoop& loop, const fs::path& dir, Run
   Progress progress(!req.quiet && progress_terminal(), dir.string(), req.t_end);
   c.so.progress = [&progress](double t, long long steps, double h) { progress(t, steps, h); };
   c.stats.tail_from = req.tail_from ? *req.tail_from : 0.75 * req.t_end;
+  const SampleGrid grid(req.sample, req.t_end);
+  c.stats.t_final = grid.time(grid.last());
   TrajectoryWriter csv((dir / "trajectory.csv").string(), loop);
   bool first = true;
-  c.res = simulate(loop, c.s0, c.so, [&](const double* x, const Signals& g) {
+  auto sample = [&](const double* x, const Signals& g) {
     if (first) {
       // V may rise by what the integrator is allowed to get wrong, no more.
       const double scale = std::max(1.0, g.V);
@@ -225,9 +229,12 @@ void integrate(const SimRequest& req, ClosedLoop& loop, const fs::path& dir, Run
     c.stats.add(loop, x, g);
     csv.write(x, g);
     c.s_end.assign(x, x + loop.size());
+    c.t_end = g.t;
     c.poles.observe(loop, x, g.t);
     if (hook) hook->observe(x, g.t);
-  });
+  };
+  auto step = [&](const double* x, const Signals& g) { c.stats.add_step(loop, x, g); };
+  c.res = simulate(loop, c.s0, c.so, sample, step);
   csv.flush();
   const IntegrationResult& ir = c.res.integration;
   if (ir.limit_reached || ir.step_collapsed) {  // a run that could not go on: why
@@ -237,10 +244,11 @@ void integrate(const SimRequest& req, ClosedLoop& loop, const fs::path& dir, Run
     c.res.finished = false;
     c.res.failed_signal = "step";
     c.res.failed_time = t;
-    c.res.failure = stiffness_diagnosis(loop, ir.x_limit.data(), t, ir.h_limit, why, ir.used == Method::Rosenbrock);
+    c.diagnosis = stiffness_diagnosis(loop, ir.x_limit.data(), t, ir.h_limit, why, ir.used == Method::Rosenbrock);
+    c.res.failure = stiffness_line(loop, ir.x_limit.data(), t, ir.h_limit, why, ir.used == Method::Rosenbrock);
     c.poles.finish(loop, ir.x_limit.data(), t);
-  } else {
-    c.poles.finish(loop, c.s_end.data(), c.res.t_stop);
+  } else if (!c.s_end.empty()) {  // the last sample (none: the check failed at t = 0)
+    c.poles.finish(loop, c.s_end.data(), c.t_end);
   }
   c.sampling = sampling_json(loop, c.poles, c.res.finished);
 }

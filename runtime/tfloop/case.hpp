@@ -35,7 +35,9 @@ struct CaseResult {
   RunStats stats;
   PoleRecorder poles;            // the closed-loop poles along the run (summary.json "poles")
   nlohmann::json sampling;       // the firmware steps' sampling limits, or null
-  std::vector<double> s0, s_end;  // the first and the last state visited
+  std::vector<double> s0, s_end;  // the first and the last state sampled (s_end empty: none passed the check)
+  double t_end = 0;               // the time of s_end
+  std::string diagnosis;          // a stopped run: the poles, the step it needs, what to try (summary.json)
   nlohmann::json summary;  // summary.json
   nlohmann::json hook;     // what the hook returned, or null
   int exit_status = 0;     // 0 ok, 1 diverged or a bound violated

@@ -198,6 +198,13 @@ Signals ClosedLoop::observe(const double* s, double t) {
   return g;
 }
 
+void ClosedLoop::observe_step(const double* s, double t, Signals& g) {
+  const std::mt19937_64 rng = rng_;
+  const std::size_t evals = evals_;
+  observe_into(s, t, g);
+  rng_ = rng, evals_ = evals;
+}
+
 void ClosedLoop::observe_into(const double* s, double t, Signals& g) {
   g.t = t;
   double* out = out_.data();

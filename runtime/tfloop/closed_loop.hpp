@@ -103,6 +103,10 @@ class ClosedLoop {
   // (no allocation once g has been filled: the sampling path).
   Signals observe(const double* s, double t);
   void observe_into(const double* s, double t, Signals& g);
+  // observe_into at an integration step: the loop is left as it was (the
+  // random perturbation's stream and the evaluation count), so observing
+  // every step does not change the run.
+  void observe_step(const double* s, double t, Signals& g);
 
   const Plant& plant() const { return plant_; }
   const Gains& gains() const { return gains_; }

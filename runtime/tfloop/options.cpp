@@ -3,6 +3,8 @@
 #include "sim/parse.hpp"
 #include "sim/poly.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -74,13 +76,22 @@ std::vector<std::pair<std::optional<double>, Gains>> parse_gains(const std::stri
   }
   std::vector<double> kappas{0.5};  // the thesis's Figure 5.1 value when nothing is said
   bool kappa_given = false;
-  for (const auto& [key, vals] : items)
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const auto& [key, vals] = items[i];
+    for (std::size_t j = 0; j < i; ++j)
+      if (items[j].first == key) throw BadInput("--gains: " + key + " given twice");
     if (key == "kappa") {
-      if (kappa_given) throw BadInput("--gains: kappa given twice");
       kappas = vals, kappa_given = true;
     } else if (vals.size() != 1) {
       throw BadInput("--gains: only kappa takes several values, not " + key);
     }
+  }
+  // One run per kappa, into OUT/kappa_K: a value given twice would run twice into one folder.
+  for (std::size_t i = 0; i < kappas.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (kappas[j] == kappas[i])
+        throw BadInput(fmt::format("--gains: kappa {} given twice (each value is one run, into OUT/kappa_{})", kappas[i],
+                                   kappas[i]));
   std::vector<std::pair<std::optional<double>, Gains>> out;
   for (double kappa : kappas) {
     if (!(kappa > 0)) throw BadInput("--gains: kappa must be > 0");

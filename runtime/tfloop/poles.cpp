@@ -67,10 +67,26 @@ json PoleRecorder::to_json() const {
           {"note", "eigenvalues of the closed loop's Jacobian (without the quadrature of |z|^2), [re, im] in 1/s"}};
 }
 
+namespace {
+
+const char* stiffness_advice(bool stiff_method) {
+  return stiff_method ? "the stiff method too is held here: smaller gains or slower filter poles (--k)"
+                      : "try --integrator rosenbrock, or smaller gains";
+}
+
+}  // namespace
+
+std::string stiffness_line(ClosedLoop& loop, const double* s, double t, double h, const std::string& why,
+                           bool stiff_method) {
+  const auto f = fastest(closed_loop_poles(loop, s, t));
+  if (!(std::abs(f) > 0)) return fmt::format("{} at t = {:.6g} s (step size {:.3g} s)", why, t, h);
+  return fmt::format("{} at t = {:.6g} s: a pole at {:.3g}{:+.3g}i 1/s holds the step ({:.3g} s); {}", why, t,
+                     f.real(), f.imag(), h, stiffness_advice(stiff_method));
+}
+
 std::string stiffness_diagnosis(ClosedLoop& loop, const double* s, double t, double h, const std::string& why,
                                 bool stiff_method) {
-  const char* advice = stiff_method ? "the stiff method too is held here: smaller gains or slower filter poles (--k)"
-                                    : "try --integrator rosenbrock, or smaller gains";
+  const char* advice = stiffness_advice(stiff_method);
   const Poles p = closed_loop_poles(loop, s, t);
   const auto f = fastest(p);
   const double a = std::abs(f);

@@ -54,5 +54,8 @@ class PoleRecorder {
 // period it needs, and what to try (`stiff_method`: Rosenbrock was running).
 std::string stiffness_diagnosis(ClosedLoop& loop, const double* s, double t, double h, const std::string& why,
                                 bool stiff_method);
+// Its one short line (the message on stderr; the diagnosis goes into summary.json).
+std::string stiffness_line(ClosedLoop& loop, const double* s, double t, double h, const std::string& why,
+                           bool stiff_method);
 
 }  // namespace tfgen::rt

@@ -36,31 +36,59 @@ void TrajectoryWriter::write(const double* s, const Signals& g) {
   csv_.end_row();
 }
 
-void RunStats::add(const ClosedLoop& loop, const double* s, const Signals& g) {
+namespace {
+
+// The maxima of one point, a sample or a step.
+void add_norms(RunStats& r, const Signals& g) {
   const double e = std::fabs(g.y - g.yr);
+  r.e_inf = std::max(r.e_inf, e);
+  if (g.t >= r.tail_from - 1e-12) r.e_inf_tail = std::max(r.e_inf_tail, e);
+  r.u_inf = std::max(r.u_inf, std::fabs(g.u));
+  r.z_inf = std::max(r.z_inf, g.z.norm());
+  r.theta_tilde_inf = std::max(r.theta_tilde_inf, g.theta_tilde);
+  if (g.omega.size()) r.omega_inf = std::max(r.omega_inf, g.omega.norm());
+  r.phi_inf = std::max(r.phi_inf, std::fabs(g.phi));
+  r.psi_inf = std::max(r.psi_inf, std::fabs(g.psi));
+  r.V_max = std::max(r.V_max, g.V);
+}
+
+// One trapezoid of ∫e² and ∫u², from the last point integrated to g.t.
+void add_integrals(RunStats& r, const Signals& g) {
+  const double e = g.y - g.yr, e2 = e * e, u2 = g.u * g.u, h = g.t - r.t_int;
+  if (!(h > 0)) return;
+  r.e_sq += 0.5 * h * (r.e2_int + e2);
+  r.u_sq += 0.5 * h * (r.u2_int + u2);
+  r.t_int = g.t, r.e2_int = e2, r.u2_int = u2;
+}
+
+}  // namespace
+
+void RunStats::add(const ClosedLoop& loop, const double* s, const Signals& g) {
   if (samples == 0) {
     V0 = V_prev = V_max = g.V;
     z0 = g.z.norm();
     eps0 = g.eps.norm();
     eps0_P = std::sqrt(g.eps.dot(loop.P() * g.eps));
+    t_int = g.t, e2_int = (g.y - g.yr) * (g.y - g.yr), u2_int = g.u * g.u;
   }
   ++samples;
-  e_inf = std::max(e_inf, e);
-  e_sq += e * e;
-  if (g.t >= tail_from - 1e-12) e_inf_tail = std::max(e_inf_tail, e);
-  u_inf = std::max(u_inf, std::fabs(g.u));
-  u_sq += g.u * g.u;
-  z_inf = std::max(z_inf, g.z.norm());
-  theta_tilde_inf = std::max(theta_tilde_inf, g.theta_tilde);
-  if (g.omega.size()) omega_inf = std::max(omega_inf, g.omega.norm());
-  phi_inf = std::max(phi_inf, std::fabs(g.phi));
-  psi_inf = std::max(psi_inf, std::fabs(g.psi));
+  add_norms(*this, g);
+  // The last piece of the integrals: a dense-output step may overshoot
+  // t_end, and the sample at t_end closes them (the other samples do not
+  // count, so the integrals do not depend on --sample).
+  if (g.t >= t_final - 1e-12 && g.t > t_int) add_integrals(*this, g);
   const double inc = g.V - V_prev;
   if (inc > V_max_increase) V_max_increase = inc, t_V_max_increase = g.t;
   if (inc > V_tol) V_increased = true;
   V_prev = V_last = g.V;
-  V_max = std::max(V_max, g.V);
-  int_z2 = s[loop.int_z2()];
+  int_z2 = std::max(int_z2, s[loop.int_z2()]);  // a quadrature: it only grows
+}
+
+void RunStats::add_step(const ClosedLoop& loop, const double* s, const Signals& g) {
+  ++steps;
+  add_norms(*this, g);
+  add_integrals(*this, g);
+  int_z2 = std::max(int_z2, s[loop.int_z2()]);
 }
 
 std::vector<Bound> RunStats::bounds(const ClosedLoop& loop) const {
@@ -86,18 +114,21 @@ std::vector<Bound> RunStats::bounds(const ClosedLoop& loop) const {
 
 nlohmann::json RunStats::to_json(const ClosedLoop& loop) const {
   using nlohmann::json;
-  const double n = samples ? static_cast<double>(samples) : 1.0;
+  const double T = t_int > 0 ? t_int : 1.0;  // the RMS values are over [0, t_int]
   const Gains& G = loop.gains();
   const double c0 = G.c.minCoeff();
   const double d0 = 1.0 / (1.0 / G.d.array()).sum();
   json j;
   j["metrics"] = {{"samples", samples},
                   {"e_inf", e_inf},
-                  {"e_rms", std::sqrt(e_sq / n)},
+                  {"e_rms", std::sqrt(e_sq / T)},
+                  {"e_l2", std::sqrt(e_sq)},
                   {"e_inf_tail", e_inf_tail < 0 ? json(nullptr) : json(e_inf_tail)},
                   {"tail_from", tail_from},
                   {"u_inf", u_inf},
-                  {"u_rms", std::sqrt(u_sq / n)},
+                  {"u_rms", std::sqrt(u_sq / T)},
+                  {"u_l2", std::sqrt(u_sq)},
+                  {"steps_observed", steps},
                   {"z_l2", std::sqrt(int_z2)},
                   {"z_inf", z_inf},
                   {"theta_tilde_inf", theta_tilde_inf},

@@ -43,16 +43,24 @@ struct Bound {
 struct RunStats {
   double tail_from = 15.0;  // ‖y − y_r‖∞ is also reported over t ≥ tail_from
   double V_tol = 0;         // an increase of V above this counts
-  long long samples = 0;
-  double e_inf = 0, e_sq = 0, e_inf_tail = -1, u_inf = 0, u_sq = 0, z_inf = 0, omega_inf = 0;
-  double theta_tilde_inf = 0;       // ‖θ̃‖∞ over the samples, for (2.122)
+  long long samples = 0, steps = 0;
+  // The norms over every point seen, the samples and every integration step:
+  double e_inf = 0, e_inf_tail = -1, u_inf = 0, z_inf = 0, omega_inf = 0;
+  double theta_tilde_inf = 0;       // ‖θ̃‖∞, for (2.122)
   double phi_inf = 0, psi_inf = 0;  // ‖φ‖∞, ‖ψ‖∞ (closed_loop.hpp), for the (2.126) bound
+  // ∫e² dt and ∫u² dt by the trapezoidal rule over the integration steps
+  // (the samples do not change them), up to t_int.
+  double e_sq = 0, u_sq = 0, t_int = 0, e2_int = 0, u2_int = 0;
+  double t_final = 0;  // the last sample's time (t_end): it closes the integrals
   double V0 = 0, V_prev = 0, V_max = 0, V_last = 0, V_max_increase = 0, t_V_max_increase = 0;
   double z0 = 0, eps0 = 0, eps0_P = 0;  // |z(0)|, |ε(0)|, |ε(0)|_P
   double int_z2 = 0;                    // ∫|z|² dt (a state of the loop)
   bool V_increased = false;
 
+  // At every sample (the first: t = 0).
   void add(const ClosedLoop& loop, const double* s, const Signals& g);
+  // At every accepted integration step.
+  void add_step(const ClosedLoop& loop, const double* s, const Signals& g);
   // (2.106), (2.121), (2.126) and (2.122) with their simulated values.
   std::vector<Bound> bounds(const ClosedLoop& loop) const;
   // {"metrics": ..., "lyapunov": ..., "bounds": ...}; each bound has "holds".

@@ -20,6 +20,7 @@ struct SimRequest {
   std::string integrator = "auto";   // rk4, adaptive, rosenbrock, auto
   long long max_steps = 5000000;     // a run that needs more stops with a diagnosis (0: no limit)
   double max_wall = 60;              // seconds of wall time per run (0: no limit)
+  double max_output = 2e9;           // bytes the command may write, estimated before it runs (0: no limit)
   double dt = 1e-3, rtol = 1e-9, atol = 1e-12, t_end = 20, sample = 0.01, bound = 1e6;
   std::optional<double> tail_from;  // default 0.75 t_end
   double ref_xi = 0.7, ref_omega = 4.9;

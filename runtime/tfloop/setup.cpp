@@ -4,6 +4,8 @@
 #include "sim/poly.hpp"
 #include "tfloop/options.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 
 namespace tfgen::rt {
@@ -45,7 +47,14 @@ Plant make_plant(const SimRequest& req, const ControllerSource& src, const std::
 Setup prepare(const SimRequest& req, ControllerSource src) {
   Setup su;
   su.src = std::move(src);
-  for (const std::string& text : req.plants) su.plants.push_back(make_plant(req, su.src, text));
+  for (const std::string& text : req.plants) {
+    su.plants.push_back(make_plant(req, su.src, text));
+    // One run per plant: the same plant twice would run the same run twice.
+    for (std::size_t j = 0; j + 1 < su.plants.size(); ++j)
+      if (su.plants[j].theta() == su.plants.back().theta())
+        throw BadInput(fmt::format("--plant {}: the same plant as --plant {} (plant_{} would repeat plant_{})", text,
+                                   req.plants[j], su.plants.size(), j + 1));
+  }
   su.k = req.k.empty() ? default_filter_gains(su.src.n) : parse_filter_gains(req.k, su.src.n);
   su.gains = parse_gains(req.gains, su.k, su.src.n - su.src.m, static_cast<int>(su.src.unknown.size()));
   su.ref = make_reference(req, su.src.n - su.src.m);

@@ -25,26 +25,38 @@ std::string check(const ClosedLoop& loop, const double* s, const Signals& g, dou
 
 }  // namespace
 
-SimResult simulate(ClosedLoop& loop, std::vector<double> s, const SimOptions& opt, const Observer& observe) {
+SimResult simulate(ClosedLoop& loop, std::vector<double> s, const SimOptions& opt, const Observer& observe,
+                   const Observer& observe_step) {
   const auto t0 = std::chrono::steady_clock::now();
   SimResult res;
   Signals g;  // reused: no allocation per sample
+  // The check of one state: false (and the failure recorded) when it fails.
+  auto judge = [&](const std::vector<double>& x, double t) {
+    const std::string bad = check(loop, x.data(), g, opt.bound);
+    res.t_stop = t;
+    if (bad.empty()) return true;
+    res.finished = false;
+    res.failed_signal = bad.substr(0, bad.find(' '));
+    res.failed_time = t;
+    res.failure = fmt::format("{} at t = {} s", bad, t);
+    res.x_fail = x;
+    return false;
+  };
   auto visit = [&](const std::vector<double>& x, double t) {
     loop.observe_into(x.data(), t, g);
-    res.t_stop = t;
-    const std::string bad = check(loop, x.data(), g, opt.bound);
-    if (!bad.empty()) {
-      res.finished = false;
-      res.failed_signal = bad.substr(0, bad.find(' '));
-      res.failed_time = t;
-      res.failure = fmt::format("{} at t = {} s", bad, t);
-      return false;
-    }
+    if (!judge(x, t)) return false;
     observe(x.data(), g);
     return true;
   };
+  SimOptions so = opt;
+  so.on_step = [&](const std::vector<double>& x, double t) {  // every accepted step: the bound and the norms
+    loop.observe_step(x.data(), t, g);
+    if (!judge(x, t)) return false;
+    if (observe_step) observe_step(x.data(), g);
+    return true;
+  };
   const IntegrationResult ir =
-      integrate([&loop](const double* x, double t, double* dx) { loop.rhs(x, t, dx); }, std::move(s), opt, visit);
+      integrate([&loop](const double* x, double t, double* dx) { loop.rhs(x, t, dx); }, std::move(s), so, visit);
   res.steps = ir.steps;
   res.last_step = ir.last_step;
   res.integration = ir;

@@ -1,6 +1,8 @@
 // Simulation of the closed loop on the integrators of sim/integrate.hpp.
-// The observer sees the loop at every sample time; the run stops at the
-// first non-finite value or when a signal leaves the user's bound.
+// The observer sees the loop at every sample time, the step observer at
+// every accepted integration step (norms and bounds over every step, not
+// only the samples); the run stops at the first non-finite value or when a
+// signal leaves the user's bound, at a sample or at a step.
 #pragma once
 
 #include "sim/integrate.hpp"
@@ -19,6 +21,7 @@ struct SimOptions : IntegratorOptions {
 struct SimResult {
   bool finished = true;     // reached t_end
   double t_stop = 0;        // last time observed
+  std::vector<double> x_fail;  // the state that failed the check (empty: none did)
   std::string failure;      // e.g. "u is not finite at t = 1.234 s"
   std::string failed_signal;
   double failed_time = 0;
@@ -32,6 +35,7 @@ struct SimResult {
 // Called at every time of the SampleGrid with the state and signals.
 using Observer = std::function<void(const double* s, const Signals& g)>;
 
-SimResult simulate(ClosedLoop& loop, std::vector<double> s, const SimOptions& opt, const Observer& observe);
+SimResult simulate(ClosedLoop& loop, std::vector<double> s, const SimOptions& opt, const Observer& observe,
+                   const Observer& observe_step = {});
 
 }  // namespace tfgen::rt
