@@ -90,6 +90,14 @@ check "  stopped by --max-wall within a few seconds ($dt s)" \
 check "  the stop line is short ($(head -1 "$tmp/stderr" | wc -c) characters; the diagnosis in summary.json)" \
   bash -c "[ $(head -1 "$tmp/stderr" | wc -c) -le 240 ] && grep -q '\"diagnosis\"' '$tmp/w/summary.json'"
 
+t0=$(date +%s.%N)
+run "$tfsim" state "$ex/ex6_2.json" --x0 1,0 --integrator rk4 --dt 1e-6 --sample 1000 --t-end 1000 --max-wall 0.5 \
+  --no-plots --quiet --out "$tmp/sw"
+dt=$($py -c "import time; print(round(time.time() - $t0, 1))")
+one_line "tfsim state --max-wall 0.5 with 1e9 RK4 steps between two samples ($dt s)" 1
+check "  within a few seconds ($dt s)" $py -c "import sys; sys.exit(0 if $dt < 8 else 1)"
+check "  summary.json: the run stopped by max_wall" q "$tmp/sw/summary.json" "s['runs'][0]['stopped_by'] == 'max_wall'"
+
 echo "== 4. norms and bounds from every integration step"
 run "$tfsim" "${P[@]}" --t-end 20 --out "$tmp/n1"
 rc1=$RC

@@ -39,7 +39,7 @@ using state::Study;
 struct Args {
   std::string problem, controller, out, integrator = "adaptive", portrait, basin, cache, cxx, shard;
   std::vector<std::string> x0, param;
-  double t_end = 0, dt = 1e-3, rtol = 1e-9, atol = 1e-12, sample = 0.01, bound = 1e6, tol = 1e-3;
+  double t_end = 0, dt = 1e-3, rtol = 1e-9, atol = 1e-12, sample = 0.01, bound = 1e6, tol = 1e-3, max_wall = 60;
   int per_side = 8, threads = 0;
   long long samples = 1000;
   std::uint64_t seed = 1;
@@ -54,6 +54,7 @@ void check_values(const Args& a) {
     throw BadInput("--dt and --sample must be finite and > 0");
   if (!(a.rtol > 0) || !(a.atol > 0)) throw BadInput("--rtol and --atol must be > 0");
   if (!(a.bound > 0) || !std::isfinite(a.bound)) throw BadInput("--bound must be a finite number > 0");
+  if (!(a.max_wall >= 0)) throw BadInput("--max-wall must be >= 0 (0: no limit)");
   if (!(a.tol > 0) || !(a.tol < a.bound)) throw BadInput("--tol must be > 0 and below --bound");
   // The step is the step: --sample is a whole number of RK4 steps of --dt (as in tfsim).
   if (a.integrator == "rk4")
@@ -156,6 +157,7 @@ RunSettings run_settings(const Args& a, const convex::Problem& pr) {
   rs.integ.method = a.integrator == "rk4" ? Method::RK4 : Method::Adaptive;
   rs.integ.t_end = a.t_end > 0 ? a.t_end : pr.raw.contains("simulate") ? pr.raw["simulate"].value("t_end", 20.0) : 20.0;
   rs.integ.dt = a.dt, rs.integ.rtol = a.rtol, rs.integ.atol = a.atol, rs.integ.sample = a.sample;
+  rs.integ.max_wall = a.max_wall;
   rs.bound = a.bound, rs.tol = a.tol;
   return rs;
 }
@@ -391,6 +393,13 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
     return 0;
   }
   write_study(st, out, a.no_plots);
+  int status = 0;
+  for (const auto& r : st.runs)
+    if (r.stats.stopped) {
+      std::fprintf(stderr, "tfsim state: %s stopped by --max-wall at t = %.6g s (output so far kept in %s)\n",
+                   r.id.c_str(), r.stats.t_stop, (out / r.id).c_str());
+      status = 1;
+    }
   if (!a.quiet) {
     for (const auto& r : st.runs)
       if (r.stats.outcome == state::Outcome::Diverged)
@@ -403,7 +412,7 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
                   b.result.samples.size(), b.result.diverged, b.result.slow);
     std::printf("wrote %s/summary.json and %s/report.md\n", out.c_str(), out.c_str());
   }
-  return 0;
+  return status;
 }
 
 }  // namespace
@@ -423,6 +432,7 @@ int state_main(int argc, char** argv, const ShardSet* merged) {
   app.add_option("--atol", a.atol, "adaptive: absolute tolerance (default 1e-12)");
   app.add_option("--sample", a.sample, "output interval in s (default 0.01)");
   app.add_option("--bound", a.bound, "|x| above this: diverged (default 1e6)");
+  app.add_option("--max-wall", a.max_wall, "stop a run after this many seconds of wall time (default 60; 0: none)");
   app.add_option("--tol", a.tol, "|x| below this: converged (default 1e-3)");
   app.add_option("--portrait", a.portrait, "X=LO:HI,Y=LO:HI: trajectories from the boundary of this box, and the equilibria");
   app.add_option("--portrait-points", a.per_side, "initial states per side of the portrait's box (default 8)");

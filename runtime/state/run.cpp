@@ -73,6 +73,7 @@ RunStats run(const System& sys, const std::vector<double>& x0, const std::vector
   integ.on_step = point;  // the extremes and the bound over every step, not only the samples
   const IntegrationResult r = integrate(f, x0, integ, visit);
   st.steps = r.steps;
+  st.stopped = r.limit_reached;
   if (st.outcome != Outcome::Diverged) st.outcome = st.final_norm < s.tol ? Outcome::Converged : Outcome::Slow;
   if (r.step_collapsed) st.outcome = Outcome::Diverged;  // the step size went to zero: a blow-up in finite time
   return st;

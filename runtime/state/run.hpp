@@ -35,6 +35,7 @@ struct RunStats {
   double min_G = kNaN;       // density certificate: min G over the samples with |x| >= tol
   double max_Vdot = kNaN;    // LMI certificate: max dV/dt over the samples with |x| >= tol
   long long steps = 0;       // integrator steps
+  bool stopped = false;      // --max-wall ended the run at t_stop (its outcome: slow)
 };
 
 // Called at every sample with t, x (n), u (m) and the certificate columns.

@@ -42,6 +42,7 @@ ordered_json stats_json(const System& sys, const RunStats& s) {
   if (sys.certificate().size() == 1) j["min_G"] = num(s.min_G);
   if (sys.certificate().size() == 2) j["max_Vdot"] = num(s.max_Vdot);
   j["steps"] = s.steps;
+  if (s.stopped) j["stopped_by"] = "max_wall";
   return j;
 }
 
