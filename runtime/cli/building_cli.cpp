@@ -486,7 +486,7 @@ int run(const Args& a, const std::string& prog, const std::string& command, cons
   const BuildingController& bc = *bc_;
 
   try {
-    create_output_dir(a.out, "--out");
+    check_output_dir(a.out, "--out");
   } catch (const BadInput& e) {
     throw Usage(e.what());
   }

@@ -374,7 +374,7 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
   check_output(a, pr, x0s.size(), ps.size(), rs.integ.t_end);
   for (const auto& w : st.warnings) std::fprintf(stderr, "tfsim state: warning: %s\n", w.c_str());
 
-  create_output_dir(out, "--out");
+  check_output_dir(out, "--out");
   std::string controller;  // load_system writes OUT/plant, once the controller is known to fit
   state::System sys = load_system(a, pr, out, controller);
   st.system = &sys, st.controller = controller;

@@ -12,6 +12,8 @@
 #include <string>
 #include <system_error>
 
+#include <unistd.h>
+
 namespace tfgen::rt {
 
 // "permission denied", "not a directory", ... (the system's reason, lower case).
@@ -35,6 +37,20 @@ inline void create_output_dir(const std::filesystem::path& dir, const std::strin
   if (ec || !std::filesystem::is_directory(dir))
     throw BadInput(fmt::format("{} {}: cannot create the directory ({})", option, dir.string(),
                                ec ? io_reason(ec) : "a file of that name exists"));
+}
+
+// Whether `dir` can be created, without creating it (so that a command
+// refused later leaves nothing): its nearest existing ancestor must be a
+// writable directory. BadInput as create_output_dir's otherwise.
+inline void check_output_dir(const std::filesystem::path& dir, const std::string& option) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(dir, ec);
+  while (!p.empty() && !std::filesystem::exists(p, ec) && p != p.parent_path()) p = p.parent_path();
+  std::string why;
+  if (!std::filesystem::is_directory(p, ec)) why = "not a directory";
+  else if (::access(p.c_str(), W_OK) != 0) why = "permission denied";
+  if (!why.empty())
+    throw BadInput(fmt::format("{} {}: cannot create the directory ({})", option, dir.string(), why));
 }
 
 }  // namespace tfgen::rt
