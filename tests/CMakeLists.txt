@@ -130,7 +130,7 @@ target_compile_definitions(tfgen_tests PRIVATE TFGEN_TFGEN="$<TARGET_FILE:tfgen>
 set_source_files_properties(eval_test.cpp sensitivity_test.cpp robust_test.cpp PROPERTIES COMPILE_OPTIONS "-O1")
 
 add_test(NAME unit COMMAND tfgen_tests)
-add_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:tfgen>)
+add_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim>)
 add_test(NAME golden_and_determinism
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR}/generated)
 add_test(NAME compile_warnings

@@ -3,6 +3,7 @@
 # no file written.
 set -u
 tfgen=$1
+tfsim=${2:-}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fails=0
@@ -94,9 +95,58 @@ expect_error "--known a1=1e-999 underflows to 0" --n 3 --rho 3 --known a1=1e-999
 expect_error "--known a0=1e39 overflows float" --n 3 --rho 3 --known a0=1e39 --scalar float
 expect_error "--known a0=1e-50 underflows to 0 in float" --n 3 --rho 3 --known a0=1e-50 --lang c --scalar float
 expect_error "--known a0=1e999 overflows double" --n 3 --rho 3 --known a0=1e999 --sensitivity eta1
-for kw in int std bitor and class restrict namespace main linux sqrt y0; do
-  expect_error "--name '$kw' is a C/C\\+\\+ keyword" --n 3 --rho 3 --name "$kw"
-done
+# One rule for names (emit/names.hpp), a table: name, then why it is refused.
+while read -r name why; do
+  expect_error "--name '$name' $why" --n 3 --rho 3 --name "$name"
+done <<'TABLE'
+int is a C/C\+\+ keyword
+class is a C/C\+\+ keyword
+for is a C/C\+\+ keyword
+restrict is a C/C\+\+ keyword
+namespace is a C/C\+\+ keyword
+char8_t is a C/C\+\+ keyword
+co_await is a C/C\+\+ keyword
+bitor is a C/C\+\+ keyword \(an alternative token
+and is a C/C\+\+ keyword \(an alternative token
+not is a C/C\+\+ keyword \(an alternative token
+std is std or a name <cmath>
+main is std or a name <cmath>
+linux is std or a name <cmath>
+sqrt is std or a name <cmath>
+y0 is std or a name <cmath>
+expf is std or a name <cmath>
+M_PI is std or a name <cmath>
+NAN is std or a name <cmath>
+size_t is std or a name <cmath>
+exit is std or a name <cmath>
+_ctl is reserved \(a leading underscore is reserved at file scope
+_Ctl is reserved \(an underscore and a capital letter
+a__b is reserved \(a double underscore
+3abc is not a C identifier
+a-b is not a C identifier
+TABLE
+# --lang mex: the name is also a MATLAB/Octave function.
+while read -r name why; do
+  expect_error "--name '$name' is a MATLAB/Octave $why" --n 3 --rho 3 --lang mex --name "$name"
+done <<'TABLE'
+end keyword
+function keyword
+endfunction keyword
+unwind_protect keyword
+disp builtin
+i builtin
+j builtin
+pi builtin
+eps builtin
+Inf builtin
+NaN builtin
+ans builtin
+zeros builtin
+size builtin
+numel builtin
+error builtin
+TABLE
+expect_error "--name '$(printf 'm%.0s' $(seq 64))' is longer than 63 characters" --n 3 --rho 3 --lang mex --name "$(printf 'm%.0s' $(seq 64))"
 expect_error "--name 'int' is a C/C\\+\\+ keyword" --n 3 --rho 3 --name int --lang c
 expect_error "--name '_ctl' is reserved" --n 3 --rho 3 --name _ctl
 expect_error "--name '_Ctl' is reserved" --n 3 --rho 3 --name _Ctl
@@ -132,6 +182,121 @@ mkdir "$tmp/ro"; chmod 555 "$tmp/ro"
 if [ "$(id -u)" -ne 0 ]; then
   "$tfgen" --n 2 --rho 2 --out "$tmp/ro" 2>"$tmp/stderr"; rc=$?
   if [ $rc -ne 2 ] || [ -n "$(ls -A "$tmp/ro")" ]; then echo "FAIL: read-only dir rc=$rc"; fails=$((fails+1)); fi
+fi
+# The same rule for every name of a problem file, in every front end: the
+# controller's name, states, inputs, parameters (tfgen lmi|sos|analyze) and
+# theta (tfgen strict); one line naming the file, the key and the name.
+convex() {  # convex FILE NAME STATES INPUTS F0 [PARAMETERS]
+  printf '{"name": "%s", "states": [%s], "inputs": [%s], "f": [%s, "0"], "g": [["0"], ["1"]]%s}\n' \
+    "$2" "$3" "$4" "$5" "${6:-}" >"$tmp/$1"
+}
+strict() {  # strict FILE NAME STATES THETA
+  printf '{"name": "%s", "states": [%s], "theta": [%s], "phi": [["x1"]]}\n' "$2" "$3" "$4" >"$tmp/$1"
+}
+while read -r file name states inputs why; do
+  convex "$file.json" "$name" "$states" "$inputs" '"x2"'
+  expect_error "$file.json: $why" lmi "$tmp/$file.json"
+done <<'TABLE'
+c1 int "x1","x2" "u" name: 'int' is a C/C\+\+ keyword
+c2 class "x1","x2" "u" name: 'class' is a C/C\+\+ keyword
+c3 for "x1","x2" "u" name: 'for' is a C/C\+\+ keyword
+c4 ok "double","float" "u" states: 'double' is a C/C\+\+ keyword
+c5 ok "x1","float" "u" states: 'float' is a C/C\+\+ keyword
+c6 ok "x1","t0" "u" states: 't0' is a temporary of the generated function
+c7 ok "x1","in" "u" states: 'in' is an identifier of the generated function
+c8 ok "x1","_X" "u" states: '_X' is reserved
+c9 ok "x1","x2" "not" inputs: 'not' is a C/C\+\+ keyword
+c10 ok "x1","x2" "std" inputs: 'std' is std or a name <cmath>
+c11 _ok "x1","x2" "u" name: '_ok' is reserved \(a leading underscore is reserved at file scope
+TABLE
+printf '{"name": "ok", "states": ["x1", "x2"], "inputs": ["u"], "parameters": {"Pi": [0, 1]}, "f": ["x2", "0"], "g": [["0"], ["1"]]}\n' >"$tmp/c12.json"
+expect_error "c12.json: parameters: 'Pi' is a function or constant of the expression parser" lmi "$tmp/c12.json"
+expect_error "c1.json: name: 'int' is a C/C\+\+ keyword" sos "$tmp/c1.json"
+"$tfgen" analyze "$tmp/c4.json" >"$tmp/stdout" 2>"$tmp/stderr"; rc=$?  # analyze writes nothing (no --out)
+if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/stderr")" -eq 1 ] && grep -q "c4.json: states: 'double' is a C/C++ keyword" "$tmp/stderr"; then
+  echo "ok: tfgen analyze c4.json -> $(cat "$tmp/stderr")"; else echo "FAIL: analyze c4.json rc=$rc $(cat "$tmp/stderr")"; fails=$((fails+1)); fi
+while read -r file name states theta why; do
+  strict "$file.json" "$name" "$states" "$theta"
+  expect_error "$file.json: $why" strict "$tmp/$file.json"
+done <<'TABLE'
+s1 class "x1" "t" name: 'class' is a C/C\+\+ keyword
+s2 ok "x1","float" "t" states: 'float' is a C/C\+\+ keyword
+s3 ok "x1" "_Theta" theta: '_Theta' is reserved
+s4 ok "x1" "std" theta: 'std' is std or a name <cmath>
+s5 ok "x1" "for" theta: 'for' is a C/C\+\+ keyword
+TABLE
+# --lang mex in every front end: the file's name or --name is a MATLAB function.
+convex m1.json end '"x1","x2"' '"u"' '"x2"'
+strict m2.json disp '"x1"' '"t"'
+expect_error "m1.json: name: 'end' is a MATLAB/Octave keyword" lmi "$tmp/m1.json" --lang mex
+expect_error "m1.json: name: 'end' is a MATLAB/Octave keyword" sos "$tmp/m1.json" --lang mex
+expect_error "m2.json: name: 'disp' is a MATLAB/Octave builtin" strict "$tmp/m2.json" --lang mex
+strict m3.json ok '"x1"' '"t"'
+expect_error "--name 'function' is a MATLAB/Octave keyword" strict "$tmp/m3.json" --lang mex --name function
+expect_error "--name 'int' is a C/C\+\+ keyword" strict "$tmp/m3.json" --name int
+# Not too strict: borderline names that are not reserved compile, in C++ and
+# in C (a state with a leading underscore and a small letter is a local).
+convex b1.json int_ '"_x1","Double"' '"u"' '"Double"'
+cxx=${CXX:-c++}; cc=${CC:-cc}
+for lang in cpp c; do
+  if "$tfgen" lmi "$tmp/b1.json" --lang $lang --out "$tmp/b1_$lang" >"$tmp/stdout" 2>"$tmp/stderr"; then
+    if [ $lang = cpp ]; then printf '#include "int_.hpp"\nint main() { double in[2] = {1, 2}, out[1]; int_::eval(in, nullptr, out); return out[0] == out[0] ? 0 : 1; }\n' >"$tmp/b1_$lang/main.cpp"
+      "$cxx" -std=c++17 -Wall -Werror -I"$tmp/b1_$lang" "$tmp/b1_$lang/main.cpp" -o "$tmp/b1_$lang/a.out" 2>"$tmp/stderr"
+    else printf '#include "int_.h"\nint main(void) { double in[2] = {1, 2}, out[1]; int__eval(in, 0, out); return out[0] == out[0] ? 0 : 1; }\n' >"$tmp/b1_$lang/main.c"
+      "$cc" -std=c99 -Wall -Werror -I"$tmp/b1_$lang" "$tmp/b1_$lang/main.c" -lm -o "$tmp/b1_$lang/a.out" 2>"$tmp/stderr"
+    fi && "$tmp/b1_$lang/a.out" && echo "ok: borderline names int_, _x1, Double compile ($lang)" ||
+      { echo "FAIL: borderline names do not compile ($lang): $(head -3 "$tmp/stderr")"; fails=$((fails+1)); }
+  else echo "FAIL: borderline names refused ($lang): $(cat "$tmp/stderr")"; fails=$((fails+1)); fi
+done
+# Problem-file expressions: one line naming the file and the key, no GiNaC text.
+convex e1.json ok '"x1","x2"' '"u"' '"1/0"'
+convex e2.json ok '"x1","x2"' '"u"' '"x1/(x1-x1)"'
+convex e3.json ok '"x1","x2"' '"u"' '"x2 + 1/x1"'
+convex e4.json ok '"x1","x2"' '"u"' '"x2 + q"'
+convex e5.json ok '"x1","x2"' '"u"' '"x2 +* 2"'
+expect_error "e1.json: f\[0\]: '1/0' divides by zero$" lmi "$tmp/e1.json"
+expect_error "e2.json: f\[0\]: 'x1/\(x1-x1\)' divides by zero$" lmi "$tmp/e2.json"
+expect_error "e3.json: f\[0\]: 'x2 \+ 1/x1' is not defined at x = 0" lmi "$tmp/e3.json"
+expect_error "e4.json: f\[0\]: undeclared symbol 'q'" lmi "$tmp/e4.json"
+expect_error "e5.json: f\[0\]: cannot parse 'x2 \+\* 2' \(not an expression in the states and parameters\)$" lmi "$tmp/e5.json"
+strict e6.json ok '"x1"' '"t"'
+sed -i 's/"phi": \[\["x1"\]\]/"phi": [["x1"]], "beta": "1\/(x1-x1)"/' "$tmp/e6.json"
+expect_error "e6.json: beta: '1/\(x1-x1\)' divides by zero$" strict "$tmp/e6.json"
+# Decimals in f are exact (0.5 = 1/2, as --check reads them): a polynomial
+# for tfgen analyze, which refused it as "must be a polynomial".
+printf '{"name": "d", "states": ["x1", "x2"], "f": ["-0.5*x1", "-1.5e0*x2"], "density": {"b": "x1^2 + x2^2", "alpha": "4", "a": "1"}}\n' >"$tmp/d0.json"
+"$tfgen" analyze "$tmp/d0.json" >"$tmp/stdout" 2>"$tmp/stderr" && grep -q "P >= 0: certified" "$tmp/stdout" &&
+  echo "ok: decimals in f read exactly" || { echo "FAIL: decimals in f: $(cat "$tmp/stderr")"; fails=$((fails+1)); }
+convex d1.json ok '"x1","x2"' '"u"' '"0.5*x2"'
+# One rule for options: an option given twice is refused (a list option is a
+# list by design), in every subcommand.
+expect_error "--n is given 2 times \(give it once\)" --n 3 --n 4 --rho 3
+expect_error "--jacobian is given 2 times" --n 3 --rho 3 --jacobian --jacobian
+expect_error "--name is given 2 times" --n 3 --rho 3 --name a --name b
+expect_error "--decay is given 2 times" lmi "$tmp/d1.json" --decay 1 --decay 2
+expect_error "--lang is given 2 times" sos "$tmp/d1.json" --lang c --lang c
+expect_error "--scalar is given 2 times" strict "$tmp/m3.json" --scalar float --scalar double
+expect_error "--out is given 2 times" --n 3 --rho 3 --out x
+if [ -n "$tfsim" ]; then
+  expect_tfsim() {  # expect_tfsim "pattern" args...: exit 2, one line, nothing written
+    local pattern=$1; shift
+    local out="$tmp/simout"; rm -rf "$out"
+    "$tfsim" "$@" --out "$out" >"$tmp/stdout" 2>"$tmp/stderr"
+    local rc=$?
+    if [ $rc -ne 2 ] || [ "$(wc -l <"$tmp/stderr")" -ne 1 ] || ! grep -qE -- "$pattern" "$tmp/stderr" || [ -e "$out" ]; then
+      echo "FAIL: tfsim $* -> rc=$rc, stderr: $(cat "$tmp/stderr")"; fails=$((fails+1))
+    else echo "ok: tfsim $* -> $(cat "$tmp/stderr")"; fi
+  }
+  expect_tfsim "--samples needs --basin \(it has no effect without it\)" state "$tmp/d1.json" --samples 10
+  expect_tfsim "--seed needs --basin" state "$tmp/d1.json" --seed 3
+  expect_tfsim "--threads needs --basin" state "$tmp/d1.json" --threads 2
+  expect_tfsim "--portrait-points needs --portrait" state "$tmp/d1.json" --portrait-points 4
+  expect_tfsim "--rtol needs --integrator adaptive" state "$tmp/d1.json" --rtol 1e-6 --integrator rk4
+  expect_tfsim "--atol needs --integrator adaptive" state "$tmp/d1.json" --atol 1e-6 --integrator rk4
+  expect_tfsim "--t-end is given 2 times" state "$tmp/d1.json" --t-end 1 --t-end 2
+  expect_tfsim "--t-end is given 2 times" --n 3 --rho 3 --plant b0=1,a2=1,a1=5,a0=0 --t-end 1 --t-end 2
+  expect_tfsim "--t-end is given 2 times" strict "$tmp/m3.json" --controller "$tmp/none.hpp" --theta 1 --t-end 1 --t-end 2
+  expect_tfsim "--quiet is given 2 times" state "$tmp/d1.json" --quiet --quiet
 fi
 # Help and version succeed.
 "$tfgen" --help | grep -q "tfgen --n 3 --rho 3 --known a0=0 --out build/ctl" || { echo "FAIL: --help lacks the example"; fails=$((fails+1)); }

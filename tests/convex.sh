@@ -219,7 +219,7 @@ import json, sys
 d = json.load(open(sys.argv[1])); d["h"] = "1 - x1^2"; json.dump(d, open(sys.argv[2], "w"))
 PY
 "$tfgen" sos "$tmp/ex6_4h.json" --out "$tmp/ratbad" >"$tmp/ratbad.txt" 2>&1; rc=$?
-if [ $rc -eq 2 ] && grep -q "^tfgen: error: h: positivity is proved only" "$tmp/ratbad.txt" && [ ! -e "$tmp/ratbad" ]; then ok "h = 1 - x1^2 refused"; else bad "h not positive: rc=$rc $(cat "$tmp/ratbad.txt")"; fi
+if [ $rc -eq 2 ] && grep -q "^tfgen: error: .*h: positivity is proved only" "$tmp/ratbad.txt" && [ ! -e "$tmp/ratbad" ]; then ok "h = 1 - x1^2 refused"; else bad "h not positive: rc=$rc $(cat "$tmp/ratbad.txt")"; fi
 
 # --- the feasibility objective: every coefficient free, an interior point, certified ---
 $py - "$src/examples/convex/ex6_4.json" "$tmp/ex6_4f.json" <<'PY'

@@ -40,15 +40,15 @@ expect unknown_key 'gamma: unknown key' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \
 expect wrong_design 'design: must be "strict-feedback"' "{$good, \"design\": \"lmi\", \"phi\": [[\"x1\"], [\"0\"]]}"
 expect twice "'x1' is declared twice" '{"name": "bad", "states": ["x1", "x2"], "theta": ["x1"], "phi": [["x1"], ["0"]]}'
 expect no_theta 'theta: must be a non-empty list' '{"name": "bad", "states": ["x1"], "theta": [], "phi": [[]]}'
-expect bad_state_name 'states: "sin" is not a C identifier' '{"name": "bad", "states": ["sin"], "theta": ["t"], "phi": [["1"]]}'
+expect bad_state_name "states: 'sin' is std or a name <cmath>" '{"name": "bad", "states": ["sin"], "theta": ["t"], "phi": [["1"]]}'
 expect damping_type 'damping: must be true or false' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"damping\": 1}"
-expect keyword_name 'name: missing, or not a C identifier' '{"name": "int", "states": ["x1"], "theta": ["t"], "phi": [["x1"]]}'
+expect keyword_name "name: 'int' is a C/C++ keyword" '{"name": "int", "states": ["x1"], "theta": ["t"], "phi": [["x1"]]}'
 expect not_object 'must be a JSON object' '[1, 2]'
 ok="{$good, \"phi\": [[\"x1\"], [\"0\"]]}"
 expect bad_step "--step 'midpoint' is not 'euler' or 'rk4'" "$ok" --step midpoint
 expect bad_lang "--lang 'fortran' is not 'cpp', 'c' or 'mex'" "$ok" --lang fortran
 expect bad_scalar "--scalar 'half' is not 'double' or 'float'" "$ok" --scalar half
-expect bad_name "--name 'int' is not a C identifier" "$ok" --name int
+expect bad_name "--name 'int' is a C/C++ keyword" "$ok" --name int
 expect unknown_option 'unrecognised\|extras\|--frobnicate' "$ok" --frobnicate
 
 # A file that does not exist.

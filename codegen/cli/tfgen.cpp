@@ -1,15 +1,19 @@
 // tfgen: command-line front end of the generator.
 //
-// One rule for options (docs/generator.md): an option that has no effect in
-// the given combination is an error naming the option it needs; options that
-// contradict each other are an error naming both; every check runs before
-// anything is generated or written.
+// One rule for options (docs/generator.md, cli/option_rules.hpp): an option
+// given twice is an error; an option that has no effect in the given
+// combination is an error naming the option it needs (CLI11's ->needs where
+// that is another option: --k, --format, --degrees-only, --no-leading need
+// --sensitivity); options that contradict each other are an error naming
+// both; every check runs before anything is generated or written.
 #include "convex/convex.hpp"  // tfgen lmi | sos | analyze (codegen/convex)
 #include "strict/cli.hpp"     // tfgen strict (codegen/strict)
 #include "tf/generate.hpp"
 #include "tf/layout.hpp"
 #include "tf/sensitivity.hpp"
 #include "version.hpp"
+#include "cli/option_rules.hpp"
+#include "emit/names.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -84,19 +88,22 @@ void add_options(CLI::App& app, Args& a) {
                "also write jacobian(in, par, jac) into the header (C: NAME_jacobian): d out[k] / d in[i]\n"
                "at jac[k * N_IN + i], and its sparsity pattern into the manifest (e.g. --jacobian)");
   app.add_flag("--stats", a.stats, "print generation statistics as one JSON line on stdout, including the\noperation count of u and the update laws alone (e.g. --stats); not with --sensitivity");
-  app.add_option("--sensitivity", a.sensitivity,
+  CLI::Option* sensitivity = app.add_option("--sensitivity", a.sensitivity,
                  "analyse the control law's sensitivity to one input (spec section 6): eta1 or\n"
                  "eta[1], y, lambda2, theta_hat3, rho_hat, or all; prints the degrees of (5.20)\n"
                  "and nu_{1,J}, writes NAME_sens_<input>.hpp evaluating every nu_ij (e.g.\n"
                  "--sensitivity eta1 --k 3,3,1); ideal design only");
   app.add_option("--k", a.k_text,
                  "--sensitivity: filter gains k1,...,kn, K(s) = s^n + k1 s^(n-1) + ... + kn\n"
-                 "Hurwitz (default: K(s) = (s+4)^n)");
-  app.add_option("--format", a.format, "--sensitivity output: text (default) or json");
-  app.add_flag("--degrees-only", a.degrees_only, "--sensitivity: degrees and ranges only, no nu_{1,J} and no code");
+                 "Hurwitz (default: K(s) = (s+4)^n)")
+      ->needs(sensitivity);
+  app.add_option("--format", a.format, "--sensitivity output: text (default) or json")->needs(sensitivity);
+  app.add_flag("--degrees-only", a.degrees_only, "--sensitivity: degrees and ranges only, no nu_{1,J} and no code")
+      ->needs(sensitivity);
   app.add_flag("--no-leading", a.no_leading,
                "--sensitivity: degrees and the code for every nu_ij, without the closed form of nu_{1,J}\n"
-               "(which GiNaC does not reach for n = rho = 4); not with --degrees-only");
+               "(which GiNaC does not reach for n = rho = 4); not with --degrees-only")
+      ->needs(sensitivity);
   app.add_flag("--version", a.version, "print the version and exit (no other option)");
   app.footer(fmt::format("Largest supported sizes: n <= {}, rho <= {}. Exit status 2 on bad input.",
                          tfgen::kMaxN, tfgen::kMaxRho));
@@ -144,14 +151,6 @@ tfgen::OutputOptions output_options(const CLI::App& app, const Args& a) {
   else if (given(app, "--step")) throw SpecError("--step '" + a.step + "' is not 'euler' or 'rk4'");
   output.jacobian = a.jacobian;
   return output;
-}
-
-// --k, --format, --degrees-only and --no-leading shape the sensitivity
-// analysis and do nothing without it.
-void check_needs_sensitivity(const CLI::App& app) {
-  if (given(app, "--sensitivity")) return;
-  for (const char* o : {"--k", "--format", "--degrees-only", "--no-leading"})
-    if (given(app, o)) throw SpecError(std::string(o) + " needs --sensitivity (it has no effect without it)");
 }
 
 // With --sensitivity no controller is generated: the controller's options
@@ -338,13 +337,13 @@ int run(const CLI::App& app, const Args& a) {
   const int rho = relative_degree(app, a);
   const tfgen::DesignKind kind = design_kind(a.design);
   tfgen::OutputOptions output = output_options(app, a);
-  check_needs_sensitivity(app);
   check_sensitivity_combination(app, a, kind);
   if (given(app, "--sampling-from") && output.step == tfgen::StepMethod::None)
     throw SpecError("--sampling-from needs --step (it quotes the run's limits in the step file)");
   check_robust_variant(kind, a);
   check_not_empty(app, a);
   const tfgen::Spec spec = tfgen::make_spec(a.n, rho, a.known, kind, a.name);
+  if (output.mex) tfgen::check_name("--name", spec.name, tfgen::NameRole::Controller, true);  // a MATLAB function too
   check_known_in_float(spec, output);
   if (given(app, "--sampling-from")) output.sampling = tfgen::read_sampling_limits(a.sampling_from, spec);
   if (given(app, "--sensitivity")) {
@@ -367,10 +366,8 @@ int main(int argc, char** argv) {
   Args a;
   add_options(app, a);
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
+    if (const auto rc = tfgen::cli::parse_options(app, argc, argv)) return *rc;  // the one rule for options
+  } catch (const tfgen::cli::OptionError& e) {
     return fail(e.what());
   }
   try {

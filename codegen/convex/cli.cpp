@@ -85,6 +85,7 @@ int run_lmi(int argc, char** argv) {
   if (const auto rc = parse_subcommand(app, argc, argv)) return *rc;
   const Variant variant = variant_of(app, va);
   const Problem pr = read_problem(file);
+  check_variant_name(va, file, pr.name);
   if (pr.m() == 0) throw InputError("inputs: missing (tfgen lmi synthesises u = K x)");
   const Rational decay = decay_text.empty() ? pr.lmi.decay : rational_of(decay_text, "--decay");
   if (cln::minusp(decay)) throw InputError("--decay: must be >= 0");

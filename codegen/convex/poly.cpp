@@ -1,5 +1,6 @@
 #include "convex/poly.hpp"
 
+#include "emit/expression.hpp"
 #include "emit/numbers.hpp"
 
 #include <cln/dfloat.h>
@@ -13,14 +14,7 @@
 namespace tfgen::convex {
 
 GiNaC::ex parse_expr(const std::string& text, const GiNaC::symtab& table, const std::string& key) {
-  GiNaC::parser reader(table, true);
-  try {
-    return reader(text);
-  } catch (const std::exception& e) {
-    std::string why = e.what();
-    if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
-    throw InputError(key + ": cannot parse '" + text + "' (" + why + ")");
-  }
+  return read_expression(text, table, key, "the states and parameters");  // decimals exactly (emit/expression.hpp)
 }
 
 bool is_rational_polynomial(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& vars) {

@@ -35,7 +35,7 @@ void read_parameters(const ordered_json& j, Problem& pr) {
   if (!ps.is_object()) throw InputError("parameters: must be an object {\"p\": [lo, hi]}");
   for (const auto& [name, box] : ps.items()) {
     const std::string key = "parameters." + name;
-    if (!is_symbol_name(name)) throw InputError(key + ": not a C identifier (or is reserved)");
+    check_name("parameters", name, NameRole::Local);
     if (!box.is_array() || box.size() != 2) throw InputError(key + ": must be [lo, hi]");
     Parameter p{name, rational_of(text_of(box[0], key), key), rational_of(text_of(box[1], key), key)};
     if (p.lo >= p.hi) throw InputError(key + ": lo must be below hi");
@@ -94,8 +94,8 @@ void check_origin(const Problem& pr) {
     GiNaC::ex v;
     try {
       v = GiNaC::normal(pr.f[i].subs(zero));
-    } catch (const std::exception& e) {
-      throw InputError(fmt::format("f[{}]: cannot evaluate at x = 0 ({})", i, e.what()));
+    } catch (const std::exception&) {  // GiNaC: a division by zero
+      throw InputError(fmt::format("f[{}]: '{}' is not defined at x = 0 (it divides by zero there)", i, pr.f_text[i]));
     }
     if (!v.is_zero()) {
       std::ostringstream os;
@@ -155,12 +155,10 @@ Problem parse_problem(const ordered_json& j) {
   check_keys(j, "", {"name", "states", "inputs", "parameters", "f", "g", "h", "density", "lmi", "simulate"});
   Problem pr;
   pr.raw = j;
-  if (!j.contains("name") || !j.at("name").is_string() || !is_symbol_name(j.at("name").get<std::string>()))
-    throw InputError("name: missing or not a C identifier");
-  pr.name = j.at("name").get<std::string>();
-  pr.states = name_list(j, "states");
+  pr.name = controller_name(j);
+  pr.states = name_list(j, "states", NameRole::Local);
   const bool closed = !j.contains("inputs") || (j.at("inputs").is_array() && j.at("inputs").empty());
-  if (!closed) pr.inputs = name_list(j, "inputs");  // a closed system x' = f(x) has none (tfgen analyze)
+  if (!closed) pr.inputs = name_list(j, "inputs", NameRole::Local);  // a closed system x' = f(x) has none (tfgen analyze)
   read_parameters(j, pr);
   check_clashes(pr);
   GiNaC::symtab table;
@@ -173,6 +171,8 @@ Problem parse_problem(const ordered_json& j) {
   return pr;
 }
 
-Problem read_problem(const std::string& path) { return parse_problem(read_json_file(path)); }
+Problem read_problem(const std::string& path) {
+  return parse_file(path, [](const nlohmann::ordered_json& j) { return parse_problem(j); });
+}
 
 }  // namespace tfgen::convex

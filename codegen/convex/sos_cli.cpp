@@ -281,6 +281,7 @@ int run_sos(int argc, char** argv) {
   if (!a.certificate.empty()) return verify_certificate_file(a.certificate);
   if (a.file.empty()) throw InputError("FILE: a problem file is required");
   const Problem pr = read_problem(a.file);
+  check_variant_name(va, a.file, pr.name);
   check_density(pr);
   if (!a.check.empty()) return run_check(pr, a);
   return run_synthesis(pr, a);

@@ -1,18 +1,17 @@
 #include "convex/variant_cli.hpp"
 
+#include "cli/option_rules.hpp"
+#include "emit/names.hpp"
 #include "emit/numbers.hpp"
 
 namespace tfgen::convex {
 
 std::optional<int> parse_subcommand(CLI::App& app, int argc, char** argv) {
   try {
-    app.parse(argc - 1, argv + 1);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
+    return cli::parse_options(app, argc - 1, argv + 1);  // the one rule for options
+  } catch (const cli::OptionError& e) {
     throw InputError(e.what());
   }
-  return std::nullopt;
 }
 namespace {
 bool given(const CLI::App& app, const char* option) { return app.count(option) > 0; }
@@ -40,6 +39,10 @@ Variant variant_of(const CLI::App& app, const VariantArgs& a) {
   if (a.lang == "mex" && v.scalar == Scalar::Float)
     throw InputError("--lang mex and --scalar float contradict: MATLAB and Octave pass doubles to a MEX function");
   return v;
+}
+
+void check_variant_name(const VariantArgs& a, const std::string& file, const std::string& name) {
+  if (a.mex()) check_name(file + ": name", name, NameRole::Controller, true);
 }
 
 void refuse_variant(const CLI::App& app, const std::string& what) {

@@ -28,6 +28,10 @@ void add_variant_options(CLI::App& app, VariantArgs& a);
 // (u(x) is a static state feedback: there is nothing to step).
 Variant variant_of(const CLI::App& app, const VariantArgs& a);
 
+// With --lang mex the controller's name (the problem file's "name") is also a
+// MATLAB/Octave function: the one rule for names (emit/names.hpp) with mex.
+void check_variant_name(const VariantArgs& a, const std::string& file, const std::string& name);
+
 // --lang, --scalar and --jacobian shape an emitted controller: an error when the command
 // (`what`, e.g. "--check") writes none.
 void refuse_variant(const CLI::App& app, const std::string& what);

@@ -1,5 +1,6 @@
 #include "emit/mex.hpp"
 
+#include "emit/names.hpp"
 #include "emit/render.hpp"
 #include "emit/templates.hpp"
 
@@ -77,6 +78,7 @@ std::vector<OutputGroup> output_groups(const std::vector<std::string>& out) {
 }
 
 std::vector<std::pair<std::string, std::string>> mex_files(const MexRequest& r, const Slots& slots) {
+  check_name("name", r.name, NameRole::Controller, true);  // every front end: a MATLAB/Octave function
   const std::vector<OutputGroup> gs = output_groups(slots.out);
   std::vector<std::string> group_names;
   for (const auto& g : gs) group_names.push_back(g.name);

@@ -37,6 +37,7 @@ struct MexRequest {
 };
 
 // (file name, contents) of NAME_mex.c and NAME_slots.m; deterministic bytes.
+// InputError when NAME cannot be a MATLAB/Octave function (emit/names.hpp).
 std::vector<std::pair<std::string, std::string>> mex_files(const MexRequest& request, const Slots& slots);
 
 }  // namespace tfgen

@@ -1,8 +1,10 @@
 // What every problem-file parser shares (convex, strict): reading the JSON,
-// and the names it declares (states, inputs, parameters, θ). A name becomes a GiNaC symbol and a C identifier in the
-// generated code, so it must be both, and not one the parser or the
-// generated function already uses (sin, Pi, I, in, par, out, eval, ...).
+// and the names it declares (states, inputs, parameters, θ), each checked by
+// the one rule for names (emit/names.hpp).
 #pragma once
+
+#include "emit/names.hpp"
+#include "emit/numbers.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -11,12 +13,26 @@
 
 namespace tfgen {
 
-bool is_symbol_name(const std::string& s);
+// j[key]: a non-empty list of names of this role; InputError naming the key
+// and the name otherwise.
+std::vector<std::string> name_list(const nlohmann::ordered_json& j, const std::string& key, NameRole role);
 
-// j[key]: a non-empty list of such names; InputError naming the key otherwise.
-std::vector<std::string> name_list(const nlohmann::ordered_json& j, const std::string& key);
+// j["name"], the controller's name; InputError naming the key otherwise.
+std::string controller_name(const nlohmann::ordered_json& j);
 
 // The JSON of a problem file; InputError (one line) when it cannot be read or parsed.
 nlohmann::ordered_json read_json_file(const std::string& path);
+
+// parse(the JSON of the file at path); an InputError of parse names the file
+// before its key: "FILE: f[0]: ...".
+template <class Parse>
+auto parse_file(const std::string& path, Parse parse) {
+  const nlohmann::ordered_json j = read_json_file(path);
+  try {
+    return parse(j);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
 
 }  // namespace tfgen

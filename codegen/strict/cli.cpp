@@ -2,6 +2,8 @@
 // calls into problem, generate and plant, and the files written all or none.
 #include "strict/cli.hpp"
 
+#include "cli/option_rules.hpp"
+#include "emit/names.hpp"
 #include "emit/numbers.hpp"
 #include "emit/write.hpp"
 #include "strict/generate.hpp"
@@ -51,8 +53,7 @@ Options options_of(const CLI::App& app, const Args& a) {
   else if (a.step == "rk4") o.step = StepMethod::RK4;
   else if (app.count("--step")) throw InputError("--step '" + a.step + "' is not 'euler' or 'rk4'");
   o.jacobian = a.jacobian;
-  if (app.count("--name") && !is_c_name(a.name))
-    throw InputError("--name '" + a.name + "' is not a C identifier (or is a keyword or reserved)");
+  if (app.count("--name")) check_name("--name", a.name, NameRole::Controller, o.mex);
   if (a.out.empty()) throw InputError("--out is empty (give a directory, e.g. --out .)");
   // The canonical command for the header: what shapes the files, not where they go.
   o.command = "tfgen strict " + a.file + (app.count("--name") ? " --name " + a.name : "") +
@@ -74,6 +75,7 @@ int run(const CLI::App& app, const Args& a) {
   const auto t0 = std::chrono::steady_clock::now();
   Problem pr = read_problem(a.file);
   if (app.count("--name")) pr.name = a.name;
+  else check_name(a.file + ": name", pr.name, NameRole::Controller, o.mex);  // --lang mex: a MATLAB function too
   const Generated g = generate(pr, o);
   std::vector<OutputFile> files;
   for (const auto& [name, text] : g.files) files.push_back({name, text});
@@ -98,10 +100,8 @@ int main(int argc, char** argv) {
   Args a;
   add_options(app, a);
   try {
-    app.parse(argc - 1, argv + 1);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
+    if (const auto rc = cli::parse_options(app, argc - 1, argv + 1)) return *rc;  // the one rule for options
+  } catch (const cli::OptionError& e) {
     std::fprintf(stderr, "tfgen: error: %s\n", e.what());
     return 2;
   }

@@ -1,6 +1,7 @@
 // Problem files (spec sections 1 and 4).
 #include "strict/problem.hpp"
 
+#include "emit/expression.hpp"
 #include "emit/from_ginac.hpp"
 #include "emit/problem_file.hpp"
 #include "emit/numbers.hpp"
@@ -24,46 +25,6 @@ std::string text(const GiNaC::ex& e) {
   return s.str();
 }
 
-// Decimal literals ("9.81", "1e-3") as exact rationals "(981/100)": GiNaC
-// would read them as floating-point numbers. Identifiers are left alone.
-std::string exact_decimals(const std::string& s, const std::string& key) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size();) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (std::isalpha(c) || c == '_') {
-      const std::size_t b = i;
-      while (i < s.size() && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '_')) ++i;
-      out += s.substr(b, i - b);
-    } else if (std::isdigit(c) || (c == '.' && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])))) {
-      const std::size_t b = i;
-      while (i < s.size() && (std::isdigit(static_cast<unsigned char>(s[i])) || s[i] == '.')) ++i;
-      if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
-        std::size_t k = i + 1;
-        if (k < s.size() && (s[k] == '+' || s[k] == '-')) ++k;
-        if (k < s.size() && std::isdigit(static_cast<unsigned char>(s[k]))) {
-          i = k;
-          while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
-        }
-      }
-      const std::string lit = s.substr(b, i - b);
-      if (lit.find_first_of(".eE") == std::string::npos) {
-        out += lit;
-        continue;
-      }
-      try {
-        std::ostringstream r;
-        r << parse_rational(lit);
-        out += "(" + r.str() + ")";
-      } catch (const std::exception&) {
-        throw InputError(key + ": '" + lit + "' is not a number");
-      }
-    } else {
-      out += s[i++];
-    }
-  }
-  return out;
-}
-
 struct Reader {
   const Problem& pr;
   GiNaC::symtab table;  // states and theta
@@ -73,22 +34,7 @@ struct Reader {
     if (v.is_string()) t = v.get<std::string>();
     else if (v.is_number()) t = v.dump();
     else throw InputError(key + ": must be an expression (a string) or a number");
-    GiNaC::parser reader(table, true);
-    GiNaC::ex e;
-    try {
-      e = reader(exact_decimals(t, key));
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::exception& ex) {
-      std::string why = ex.what();
-      if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
-      const std::string declared = "the symbols are the states and theta";
-      if (const auto q = why.find("symbol \""); q != std::string::npos && why.find("not found") != std::string::npos) {
-        const std::string sym = why.substr(q + 8, why.find('"', q + 8) - q - 8);
-        throw InputError(key + ": undeclared symbol '" + sym + "' in '" + t + "' (" + declared + ")");
-      }
-      throw InputError(key + ": cannot parse '" + t + "' (" + why + "; " + declared + ")");
-    }
+    const GiNaC::ex e = read_expression(t, table, key, "the states and theta");  // emit/expression.hpp
     for (const auto& s : pr.th)
       if (e.has(s))
         throw InputError(key + ": uses " + s.get_name() + ": theta enters the plant only through phi' theta");
@@ -182,19 +128,6 @@ void read_beta(const ordered_json& j, Problem& pr, const Reader& rd) {
 
 }  // namespace
 
-bool is_c_name(const std::string& s) {
-  static const std::set<std::string> keywords = {
-      "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum", "extern",
-      "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return", "short", "signed",
-      "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "bool",
-      "class", "namespace", "new", "delete", "template", "this", "true", "false", "std", "operator", "private",
-      "public", "protected", "virtual", "using", "try", "catch", "throw", "friend", "typename", "explicit",
-      "constexpr", "noexcept", "nullptr", "decltype", "static_assert", "mutable", "export", "concept", "requires"};
-  if (s.empty() || keywords.count(s) || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
-  if (s.size() > 1 && s[0] == '_' && (s[1] == '_' || std::isupper(static_cast<unsigned char>(s[1])))) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
-}
-
 Problem parse_problem(const ordered_json& j) {
   if (!j.is_object()) throw InputError("the problem must be a JSON object");
   static const std::set<std::string> allowed = {"name", "design", "description", "states", "theta", "f", "phi",
@@ -204,11 +137,9 @@ Problem parse_problem(const ordered_json& j) {
   if (j.contains("design") && j.at("design") != "strict-feedback")
     throw InputError("design: must be \"strict-feedback\" (tfgen strict), got " + j.at("design").dump());
   Problem pr;
-  if (!j.contains("name") || !j.at("name").is_string() || !is_c_name(j.at("name").get<std::string>()))
-    throw InputError("name: missing, or not a C identifier (or a keyword or reserved)");
-  pr.name = j.at("name").get<std::string>();
-  pr.states = name_list(j, "states");
-  pr.theta = name_list(j, "theta");
+  pr.name = controller_name(j);
+  pr.states = name_list(j, "states", NameRole::Symbol);
+  pr.theta = name_list(j, "theta", NameRole::Symbol);
   check_clashes(pr);
   check_sizes(pr);
   if (j.contains("damping") && !j.at("damping").is_boolean()) throw InputError("damping: must be true or false");
@@ -224,7 +155,9 @@ Problem parse_problem(const ordered_json& j) {
   return pr;
 }
 
-Problem read_problem(const std::string& path) { return parse_problem(read_json_file(path)); }
+Problem read_problem(const std::string& path) {
+  return parse_file(path, [](const nlohmann::ordered_json& j) { return parse_problem(j); });
+}
 
 bool is_rational(const Problem& pr) {
   GiNaC::lst xs;

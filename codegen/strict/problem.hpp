@@ -31,10 +31,6 @@ struct Problem {
 // Largest sizes: the inputs x, yr, theta_hat are differentiable DAG variables.
 constexpr std::size_t kMaxInputs = 64;
 
-// A C identifier that is neither a C/C++ keyword nor reserved (NAME: a
-// namespace, a C prefix, file names).
-bool is_c_name(const std::string& s);
-
 Problem parse_problem(const nlohmann::ordered_json& j);
 // Reads and parses the file; InputError for an unreadable file or bad JSON.
 Problem read_problem(const std::string& path);

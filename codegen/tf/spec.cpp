@@ -1,5 +1,7 @@
 #include "tf/spec.hpp"
 
+#include "emit/names.hpp"
+
 #include <cln/integer.h>
 #include <cln/rational.h>
 
@@ -26,67 +28,6 @@ std::optional<int> Spec::theta_index(const std::string& s) const {
 std::string Spec::default_name() const {
   return "tf_n" + std::to_string(n) + "_m" + std::to_string(m);
 }
-
-namespace {
-
-// Words a controller name cannot be: it is a C++ namespace (NAME::eval), a C
-// prefix (NAME_eval) and a file name. The C++20 keywords (a superset of
-// C++17's), the C99/C11 keywords that C++ lacks, the alternative tokens, the
-// names <cmath> declares at file scope (a namespace of that name does not
-// compile), the object-like macros of <math.h> and GCC's predefined `linux`
-// and `unix`, main, and std.
-const std::set<std::string>& forbidden_names() {
-  static const std::set<std::string> words = [] {
-    std::set<std::string> w = {
-        // C++ keywords (C++17 and C++20).
-        "alignas", "alignof", "asm", "auto", "bool", "break", "case", "catch", "char", "char8_t", "char16_t",
-        "char32_t", "class", "concept", "const", "consteval", "constexpr", "constinit", "const_cast", "continue",
-        "co_await", "co_return", "co_yield", "decltype", "default", "delete", "do", "double", "dynamic_cast",
-        "else", "enum", "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if",
-        "inline", "int", "long", "mutable", "namespace", "new", "noexcept", "nullptr", "operator", "private",
-        "protected", "public", "register", "reinterpret_cast", "requires", "return", "short", "signed",
-        "sizeof", "static", "static_assert", "static_cast", "struct", "switch", "template", "this",
-        "thread_local", "throw", "true", "try", "typedef", "typeid", "typename", "union", "unsigned", "using",
-        "virtual", "void", "volatile", "wchar_t", "while",
-        // C99/C11 keywords not in C++ (the _X ones are refused as reserved).
-        "restrict",
-        // Alternative tokens.
-        "and", "and_eq", "bitand", "bitor", "compl", "not", "not_eq", "or", "or_eq", "xor", "xor_eq",
-        // Object-like macros of <math.h>, GCC's predefined macros, main, std.
-        "INFINITY", "NAN", "HUGE_VAL", "HUGE_VALF", "HUGE_VALL", "FP_NAN", "FP_INFINITE", "FP_ZERO",
-        "FP_SUBNORMAL", "FP_NORMAL", "FP_ILOGB0", "FP_ILOGBNAN", "MATH_ERRNO", "MATH_ERREXCEPT",
-        "math_errhandling", "linux", "unix", "main", "std", "signgam"};
-    // <math.h> functions (C99 and glibc's), each also with the suffixes f and l.
-    for (const char* f :
-         {"acos", "asin", "atan", "atan2", "cos", "sin", "tan", "acosh", "asinh", "atanh", "cosh", "sinh",
-          "tanh", "exp", "exp2", "expm1", "exp10", "frexp", "ilogb", "ldexp", "log", "log10", "log1p", "log2",
-          "logb", "modf", "scalbn", "scalbln", "scalb", "cbrt", "fabs", "hypot", "pow", "pow10", "sqrt", "erf",
-          "erfc", "lgamma", "tgamma", "gamma", "ceil", "floor", "nearbyint", "rint", "lrint", "llrint", "round",
-          "lround", "llround", "trunc", "fmod", "remainder", "remquo", "copysign", "nan", "nextafter",
-          "nexttoward", "fdim", "fmax", "fmin", "fma", "j0", "j1", "jn", "y0", "y1", "yn", "drem",
-          "significand", "finite", "isinf", "isnan", "sincos", "fpclassify", "isfinite", "isnormal",
-          "signbit", "isgreater", "isgreaterequal", "isless", "islessequal", "islessgreater", "isunordered"})
-      for (const char* suffix : {"", "f", "l"}) w.insert(std::string(f) + suffix);
-    return w;
-  }();
-  return words;
-}
-
-// A C identifier that is not reserved (C11 7.1.3, C++17 [lex.name]: a
-// leading underscore, refused at any position one could use it, and any
-// double underscore) and not one of forbidden_names().
-void check_name(const std::string& name) {
-  const auto refuse = [&](const std::string& why) { throw SpecError("--name '" + name + "' " + why); };
-  if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) refuse("is not a C identifier");
-  for (char c : name)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) refuse("is not a C identifier");
-  if (name[0] == '_') refuse("is reserved (a leading underscore is reserved to the implementation)");
-  if (name.find("__") != std::string::npos) refuse("is reserved (a double underscore is reserved to the implementation)");
-  if (forbidden_names().count(name))
-    refuse("is a C/C++ keyword or a name the standard library or compiler defines (the header would not compile)");
-}
-
-}  // namespace
 
 void check_representable(const cln::cl_RA& v, const std::string& what, Precision p) {
   const bool single = p == Precision::Float;
@@ -139,7 +80,7 @@ Spec make_spec(int n, int rho, const std::string& known, DesignKind design,
   }
   if (!known.empty() && known.back() == ',') throw SpecError("empty entry in --known '" + known + "'");
   s.name = name.empty() ? s.default_name() : name;
-  check_name(s.name);
+  check_name("--name", s.name, NameRole::Controller);  // the one rule for names (emit/names.hpp)
   return s;
 }
 

@@ -382,12 +382,12 @@ int state_main(int argc, char** argv, const ShardSet* merged) {
   app.add_option("--sample", a.sample, "output interval in s (default 0.01)");
   app.add_option("--bound", a.bound, "|x| above this: diverged (default 1e6)");
   app.add_option("--tol", a.tol, "|x| below this: converged (default 1e-3)");
-  app.add_option("--portrait", a.portrait, "X=LO:HI,Y=LO:HI: trajectories from the boundary of this box, and the equilibria");
-  app.add_option("--portrait-points", a.per_side, "initial states per side of the portrait's box (default 8)");
-  app.add_option("--basin", a.basin, "X=LO:HI,...: Monte Carlo over initial states in this box (other states: --x0 or 0)");
-  app.add_option("--samples", a.samples, "basin: initial states per parameter value (default 1000)");
-  app.add_option("--seed", a.seed, "basin: seed of the draws (default 1)");
-  app.add_option("--threads", a.threads, "basin: threads (default: every core)");
+  auto* portrait = app.add_option("--portrait", a.portrait, "X=LO:HI,Y=LO:HI: trajectories from the boundary of this box, and the equilibria");
+  app.add_option("--portrait-points", a.per_side, "initial states per side of the portrait's box (default 8)")->needs(portrait);
+  auto* basin = app.add_option("--basin", a.basin, "X=LO:HI,...: Monte Carlo over initial states in this box (other states: --x0 or 0)");
+  app.add_option("--samples", a.samples, "basin: initial states per parameter value (default 1000)")->needs(basin);
+  app.add_option("--seed", a.seed, "basin: seed of the draws (default 1)")->needs(basin);
+  app.add_option("--threads", a.threads, "basin: threads (default: every core)")->needs(basin);
   auto* shard = app.add_option("--shard", a.shard, "basin: I/N, run the I-th of N slices of the samples into OUT/shard.json; then "
                                      "`tfsim merge` (docs/scale-out.md)");
   app.add_flag("--linearised", a.linearised, "simulate the linearisation x' = Ax + Bu at 0 instead (Figure 6.2)");
@@ -398,6 +398,8 @@ int state_main(int argc, char** argv, const ShardSet* merged) {
   app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
   if (const int rc = parse_command_line(app, argc, argv, "tfsim state"); rc >= 0) return rc;
   try {
+    for (const char* o : {"--rtol", "--atol"})  // the one rule for options (cli/option_rules.hpp)
+      tfgen::cli::needs(app, o, a.integrator == "adaptive", "--integrator adaptive");
     SweepPlan plan;
     plan.merged = merged;
     if (shard->count() > 0) {
@@ -407,6 +409,9 @@ int state_main(int argc, char** argv, const ShardSet* merged) {
     }
     return run(a, command_line("tfsim state", argc, argv), sweep_command("basin", argc, argv), plan);
   } catch (const BadInput& e) {
+    std::fprintf(stderr, "tfsim state: error: %s\n", e.what());
+    return 2;
+  } catch (const tfgen::cli::OptionError& e) {
     std::fprintf(stderr, "tfsim state: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

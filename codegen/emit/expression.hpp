@@ -1,0 +1,23 @@
+// Reading one expression of a problem file (convex and strict): decimals
+// read exactly ("0.5" is 1/2, "1e-3" is 1/1000), and every failure one line
+// naming the key, in our words, not GiNaC's.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <string>
+
+namespace tfgen {
+
+// "9.81*x1" -> "(981/100)*x1"; identifiers are left alone. InputError
+// naming `key` for a malformed number.
+std::string exact_decimals(const std::string& text, const std::string& key);
+
+// The expression `text` over the symbols of `table`; InputError
+// "KEY: ..." for an undeclared symbol (`declared` says which symbols there
+// are, e.g. "the states and parameters"), a division by zero, or text that
+// is not an expression.
+GiNaC::ex read_expression(const std::string& text, const GiNaC::symtab& table, const std::string& key,
+                          const std::string& declared);
+
+}  // namespace tfgen
