@@ -258,10 +258,18 @@ expect_error "e1.json: f\[0\]: '1/0' divides by zero$" lmi "$tmp/e1.json"
 expect_error "e2.json: f\[0\]: 'x1/\(x1-x1\)' divides by zero$" lmi "$tmp/e2.json"
 expect_error "e3.json: f\[0\]: 'x2 \+ 1/x1' is not defined at x = 0" lmi "$tmp/e3.json"
 expect_error "e4.json: f\[0\]: undeclared symbol 'q'" lmi "$tmp/e4.json"
-expect_error "e5.json: f\[0\]: cannot parse 'x2 \+\* 2' \(not an expression in the states and parameters\)$" lmi "$tmp/e5.json"
+expect_error "e5.json: f\[0\]: cannot parse 'x2 \+\* 2' \(not an expression\)$" lmi "$tmp/e5.json"
 strict e6.json ok '"x1"' '"t"'
 sed -i 's/"phi": \[\["x1"\]\]/"phi": [["x1"]], "beta": "1\/(x1-x1)"/' "$tmp/e6.json"
 expect_error "e6.json: beta: '1/\(x1-x1\)' divides by zero$" strict "$tmp/e6.json"
+# JSON of the wrong shape: the key, not "[json.exception...]".
+b='"name": "ok", "states": ["x1", "x2"], "inputs": ["u"], "f": ["x2", "0"], "g": [["0"], ["1"]]'
+printf '{%s, "density": "x"}\n' "$b" >"$tmp/j1.json"
+printf '{%s, "density": {"b": "x1^2", "alpha": 1, "c": {"monomials": ["x1"]}}}\n' "$b" >"$tmp/j2.json"
+printf '{%s, "density": {"b": "x1^2", "alpha": 1, "c": {"monomials": [{"a": 1}]}}}\n' "$b" >"$tmp/j3.json"
+expect_error "j1.json: density: must be an object" sos "$tmp/j1.json"
+expect_error "j2.json: density.c.monomials\[0\]: must be a list of monomials" sos "$tmp/j2.json"
+expect_error "j3.json: density.c.monomials\[0\]: must be a list of monomials" sos "$tmp/j3.json"
 # Decimals in f are exact (0.5 = 1/2, as --check reads them): a polynomial
 # for tfgen analyze, which refused it as "must be a polynomial".
 printf '{"name": "d", "states": ["x1", "x2"], "f": ["-0.5*x1", "-1.5e0*x2"], "density": {"b": "x1^2 + x2^2", "alpha": "4", "a": "1"}}\n' >"$tmp/d0.json"
@@ -277,6 +285,8 @@ expect_error "--decay is given 2 times" lmi "$tmp/d1.json" --decay 1 --decay 2
 expect_error "--lang is given 2 times" sos "$tmp/d1.json" --lang c --lang c
 expect_error "--scalar is given 2 times" strict "$tmp/m3.json" --scalar float --scalar double
 expect_error "--out is given 2 times" --n 3 --rho 3 --out x
+expect_error "--check is empty" sos "$tmp/d1.json" --check ""
+expect_error "--certificate is empty" sos --certificate ""
 if [ -n "$tfsim" ]; then
   expect_tfsim() {  # expect_tfsim "pattern" args...: exit 2, one line, nothing written
     local pattern=$1; shift

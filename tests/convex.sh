@@ -267,7 +267,7 @@ D='"density": {"b": "3*x1^2 + 2*x1*x2 + 2*x2^2", "alpha": 4, "c": {"degrees": [1
 H='"name": "t", "states": ["x1", "x2"], "inputs": ["u"], "g": [["0"], ["1"]]'
 expect 2 "colour: unknown key" "{$H, \"f\": [\"x2\", \"0\"], \"colour\": 1, $D}"
 expect 2 "name 'x1' is used twice" "{\"name\": \"t\", \"states\": [\"x1\", \"x2\"], \"inputs\": [\"x1\"], \"g\": [[\"0\"], [\"1\"]], \"f\": [\"x2\", \"0\"], $D}"
-expect 2 "f\[0\]: cannot parse" "{$H, \"f\": [\"x2 + y\", \"0\"], $D}"
+expect 2 "f\[0\]: undeclared symbol 'y' in 'x2 \+ y'" "{$H, \"f\": [\"x2 + y\", \"0\"], $D}"
 expect 2 "f: must be a list of 2" "{$H, \"f\": [\"x2\"], $D}"
 expect 2 "f\[0\]: must be a polynomial" "{$H, \"f\": [\"sin(x1) + x2\", \"0\"], $D}"
 expect 2 "f\[1\]: f\(0, p\) must be 0" "{$H, \"f\": [\"x2\", \"1 + x1\"], $D}"
@@ -283,7 +283,7 @@ expect 2 "density.b: must not depend on the parameter p" "{$H, $P73, \"density\"
 expect 1 "no controller of this form exists.*21 constraints" "{$H, \"parameters\": {\"p\": [0.7, 1.3], \"q\": [-1, 1.1]}, \"f\": [\"p*x2 - x1^3 + q*x1^2\", \"0\"], $D}"
 expect 2 "density.multipliers: must be .* d even" "{$H, $P73, \"density\": {\"b\": \"3*x1^2 + 2*x1*x2 + 2*x2^2\", \"alpha\": 4, \"c\": {\"degrees\": [1, 2, 3]}, \"multipliers\": {\"degree\": 3}}}"
 "$tfgen" sos "$e73" --check "u=-p*x1" >"$tmp/o" 2>"$tmp/e"; rc=$?
-[ $rc -eq 2 ] && [ "$(wc -l <"$tmp/e")" -eq 1 ] && grep -q -- "--check: cannot parse" "$tmp/e" && ok "rc=2 $(cat "$tmp/e")" || bad "--check with p: rc=$rc $(cat "$tmp/e")"
+[ $rc -eq 2 ] && [ "$(wc -l <"$tmp/e")" -eq 1 ] && grep -q -- "--check: undeclared symbol 'p' in '-p\*x1'" "$tmp/e" && ok "rc=2 $(cat "$tmp/e")" || bad "--check with p: rc=$rc $(cat "$tmp/e")"
 A='"name": "t", "states": ["x1", "x2"], "f": ["-2*x1 + x1^2 - x2^2", "-2*x2 + 2*x1*x2"]'
 expect 2 "inputs: tfgen analyze takes a closed system" "{$H, \"f\": [\"x2\", \"0\"], \"density\": {\"b\": \"x1^2 + x2^2\", \"alpha\": 2, \"a\": \"1\", \"c\": {\"degrees\": [1]}}}" analyze
 expect 2 "density.a: tfgen analyze needs" "{$A, \"density\": {\"b\": \"x1^2 + x2^2\", \"alpha\": 2}}" analyze

@@ -48,6 +48,7 @@ std::vector<std::vector<Mono>> c_monomials(const ordered_json& c, const Problem&
   const auto& ms = c.at("monomials");
   if (!ms.is_array() || ms.size() != m) throw InputError(fmt::format("density.c.monomials: must be {} lists (one per input)", m));
   for (std::size_t k = 0; k < m; ++k) {
+    if (!ms[k].is_array()) throw InputError(fmt::format("density.c.monomials[{}]: must be a list of monomials", k));
     for (std::size_t i = 0; i < ms[k].size(); ++i) {
       const std::string key = fmt::format("density.c.monomials[{}][{}]", k, i);
       if (!ms[k][i].is_string()) throw InputError(key + ": must be a string");
@@ -64,6 +65,7 @@ std::vector<std::vector<Mono>> c_monomials(const ordered_json& c, const Problem&
 }  // namespace
 
 void read_density(const ordered_json& d, Problem& pr, const GiNaC::symtab& table) {
+  if (!d.is_object()) throw InputError("density: must be an object {\"b\": ..., \"alpha\": ..., ...}");
   for (const auto& [k, v] : d.items())
     if (!std::set<std::string>{"b", "alpha", "a", "c", "multipliers", "objective"}.count(k))
       throw InputError("density." + k + ": unknown key");

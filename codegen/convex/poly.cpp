@@ -14,7 +14,7 @@
 namespace tfgen::convex {
 
 GiNaC::ex parse_expr(const std::string& text, const GiNaC::symtab& table, const std::string& key) {
-  return read_expression(text, table, key, "the states and parameters");  // decimals exactly (emit/expression.hpp)
+  return read_expression(text, table, key, "");  // decimals exactly (emit/expression.hpp); tables vary (--check: states)
 }
 
 bool is_rational_polynomial(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& vars) {

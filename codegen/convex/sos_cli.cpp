@@ -272,6 +272,8 @@ int run_sos(int argc, char** argv) {
   add_variant_options(app, va);
   if (const auto rc = parse_subcommand(app, argc, argv)) return *rc;
   a.variant = variant_of(app, va);
+  if (app.count("--check") && a.check.empty()) throw InputError("--check is empty (give the controller, e.g. --check \"u=-x1\")");
+  if (app.count("--certificate") && a.certificate.empty()) throw InputError("--certificate is empty (give a certificate file)");
   a.jacobian = va.jacobian;
   a.mex = va.mex();
   if (!a.certificate.empty()) refuse_variant(app, "--certificate");

@@ -70,11 +70,13 @@ GiNaC::ex read_expression(const std::string& text, const GiNaC::symtab& table, c
     const std::string why = e.what();
     if (const auto q = why.find("symbol \""); q != std::string::npos && why.find("not found") != std::string::npos) {
       const std::string sym = why.substr(q + 8, why.find('"', q + 8) - q - 8);
-      throw InputError(key + ": undeclared symbol '" + sym + "' in '" + text + "' (the symbols are " + declared + ")");
+      throw InputError(key + ": undeclared symbol '" + sym + "' in '" + text + "'" +
+                       (declared.empty() ? "" : " (the symbols are " + declared + ")"));
     }
     if (why.find("division by zero") != std::string::npos)
       throw InputError(key + ": '" + text + "' divides by zero");
-    throw InputError(key + ": cannot parse '" + text + "' (not an expression in " + declared + ")");
+    throw InputError(key + ": cannot parse '" + text + "' (not an expression" +
+                     (declared.empty() ? "" : " in " + declared) + ")");
   }
 }
 

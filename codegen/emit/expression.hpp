@@ -15,8 +15,8 @@ std::string exact_decimals(const std::string& text, const std::string& key);
 
 // The expression `text` over the symbols of `table`; InputError
 // "KEY: ..." for an undeclared symbol (`declared` says which symbols there
-// are, e.g. "the states and parameters"), a division by zero, or text that
-// is not an expression.
+// are, e.g. "the states and theta"; "" when the caller's table varies), a
+// division by zero, or text that is not an expression.
 GiNaC::ex read_expression(const std::string& text, const GiNaC::symtab& table, const std::string& key,
                           const std::string& declared);
 

@@ -24,7 +24,8 @@ std::string controller_name(const nlohmann::ordered_json& j);
 nlohmann::ordered_json read_json_file(const std::string& path);
 
 // parse(the JSON of the file at path); an InputError of parse names the file
-// before its key: "FILE: f[0]: ...".
+// before its key: "FILE: f[0]: ..."; a JSON type error parse did not catch
+// is one line naming the file, never the library's text.
 template <class Parse>
 auto parse_file(const std::string& path, Parse parse) {
   const nlohmann::ordered_json j = read_json_file(path);
@@ -32,6 +33,8 @@ auto parse_file(const std::string& path, Parse parse) {
     return parse(j);
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());
+  }  catch (const nlohmann::json::exception&) {  // a shape no check above caught: our words, not the library's
+    throw InputError(path + ": a value has the wrong JSON type (a list, object, string or number where another is expected)");
   }
 }
 

@@ -190,6 +190,7 @@ Args parse(int argc, char** argv) {
     }
     auto flag = [&](bool& b) {
       if (has_val) throw Usage(opt + " takes no value");
+      if (b) throw Usage(opt + " given twice");  // the one rule for options: a flag too
       b = true;
     };
     if (opt == "--help" || opt == "-h") {
