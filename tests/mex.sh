@@ -89,5 +89,26 @@ for args in "--n 3 --rho 3 --lang mex --scalar float" "lmi $src/examples/convex/
   else bad "tfgen $args: rc=$rc $out"; fi
 done
 
+# The rule for names with --lang mex (emit/names.hpp): a MATLAB/Octave keyword
+# or a builtin the function would shadow is refused in every front end, one
+# line naming the key, nothing written; a name near them is callable.
+printf '{"name": "end", "states": ["x1", "x2"], "inputs": ["u"], "f": ["x2", "0"], "g": [["0"], ["1"]]}\n' >"$work/end.json"
+printf '{"name": "disp", "states": ["x1"], "theta": ["t"], "phi": [["x1"]]}\n' >"$work/disp.json"
+while IFS='|' read -r want args; do
+  out=$("$tfgen" $args --lang mex --out "$work/none" 2>&1); rc=$?
+  if [ $rc -eq 2 ] && [ "$(echo "$out" | wc -l)" -eq 1 ] && echo "$out" | grep -qE -- "$want" && [ ! -e "$work/none" ]; then
+    ok "tfgen $args --lang mex: $out"
+  else bad "tfgen $args --lang mex: rc=$rc $out"; fi
+done <<TABLE
+--name 'end' is a MATLAB/Octave keyword|--n 3 --rho 3 --name end
+--name 'function' is a MATLAB/Octave keyword|--n 3 --rho 3 --name function
+--name 'disp' is a MATLAB/Octave builtin|--n 3 --rho 3 --name disp
+--name 'zeros' is a MATLAB/Octave builtin|--n 3 --rho 3 --name zeros
+end.json: name: 'end' is a MATLAB/Octave keyword|lmi $work/end.json
+disp.json: name: 'disp' is a MATLAB/Octave builtin|strict $work/disp.json
+--name 'size' is a MATLAB/Octave builtin|strict $work/disp.json --name size
+TABLE
+check end_disp 12 --n 2 --rho 1 --name end_disp
+
 [ $fails -eq 0 ] && echo "mex: all passed" || echo "mex: $fails failed"
 [ $fails -eq 0 ]
