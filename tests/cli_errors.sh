@@ -287,6 +287,10 @@ expect_error "--scalar is given 2 times" strict "$tmp/m3.json" --scalar float --
 expect_error "--out is given 2 times" --n 3 --rho 3 --out x
 expect_error "--check is empty" sos "$tmp/d1.json" --check ""
 expect_error "--certificate is empty" sos --certificate ""
+expect_error "--out needs a synthesis, not --check or --certificate" sos "$tmp/d1.json" --check "u=-x1"
+"$tfgen" sos --certificate "$tmp/none.json" --digits 3 >"$tmp/stdout" 2>"$tmp/stderr"; rc=$?
+if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/stderr")" -eq 1 ] && grep -q -- "--digits needs a synthesis" "$tmp/stderr"; then
+  echo "ok: sos --certificate --digits -> $(cat "$tmp/stderr")"; else echo "FAIL: --digits with --certificate rc=$rc $(cat "$tmp/stderr")"; fails=$((fails+1)); fi
 if [ -n "$tfsim" ]; then
   expect_tfsim() {  # expect_tfsim "pattern" args...: exit 2, one line, nothing written
     local pattern=$1; shift

@@ -1,6 +1,8 @@
 // tfgen sos: density synthesis (spec 3.3-3.4) and --check (spec 3.5).
 #include "convex/sos_cli.hpp"
 
+#include "cli/option_rules.hpp"
+
 #include "convex/certificate.hpp"
 #include "convex/convex.hpp"
 #include "convex/emit.hpp"
@@ -278,6 +280,8 @@ int run_sos(int argc, char** argv) {
   a.mex = va.mex();
   if (!a.certificate.empty()) refuse_variant(app, "--certificate");
   if (!a.check.empty()) refuse_variant(app, "--check");
+  for (const char* o : {"--out", "--digits"})  // the one rule for options (cli/option_rules.hpp)
+    cli::needs(app, o, a.check.empty() && a.certificate.empty(), "a synthesis, not --check or --certificate");
   if (a.stats && (!a.check.empty() || !a.certificate.empty()))
     throw InputError("--stats times a synthesis and needs neither --check nor --certificate (it has no effect there)");
   if (!a.certificate.empty()) return verify_certificate_file(a.certificate);
