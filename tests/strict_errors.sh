@@ -38,7 +38,7 @@ expect phi_cbrt "phi\[2\]\[1\]: 'x1\^(1/3)' is not smooth at x = 0 (\^(1/3) at 0
 expect phi_log_negative "phi\[1\]\[1\]: 'log(x1 - 1)' is not defined at x = 0 (log of a negative number" "{$good, \"phi\": [[\"log(x1 - 1)\"], [\"0\"]]}"
 expect f_pole_inner "f\[2\]: 'x2/(x1 + x2)' is undefined at x = 0 as written (0/0" "{$good, \"f\": [\"0\", \"x2/(x1 + x2)\"], \"phi\": [[\"x1\"], [\"0\"]]}"
 expect beta_pole "beta: '1 + 1/sin(x2)' is not defined at x = 0 (division by zero: sin(x2) = 0)" "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"beta\": \"1 + 1/sin(x2)\"}"
-expect literal_division "phi\[1\]\[1\]: 'x1 + 1/0' is not defined (a division by zero)" "{$good, \"phi\": [[\"x1 + 1/0\"], [\"0\"]]}"
+expect literal_division "phi\[1\]\[1\]: 'x1 + 1/0' divides by zero" "{$good, \"phi\": [[\"x1 + 1/0\"], [\"0\"]]}"
 expect literal_log0 "phi\[1\]\[1\]: 'log(0)\*x1' is not defined (a pole" "{$good, \"phi\": [[\"log(0)*x1\"], [\"0\"]]}"
 expect undeclared "phi\\[1\\]\\[1\\]: undeclared symbol 'q' in 'q\\*x1'" "{$good, \"phi\": [[\"q*x1\"], [\"0\"]]}"
 expect theta_in_f "f\[2\]: uses t: theta enters the plant only through phi' theta" "{$good, \"f\": [\"0\", \"t*x2\"], \"phi\": [[\"x1\"], [\"0\"]]}"
@@ -53,15 +53,15 @@ expect unknown_key 'gamma: unknown key' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \
 expect wrong_design 'design: must be "strict-feedback"' "{$good, \"design\": \"lmi\", \"phi\": [[\"x1\"], [\"0\"]]}"
 expect twice "'x1' is declared twice" '{"name": "bad", "states": ["x1", "x2"], "theta": ["x1"], "phi": [["x1"], ["0"]]}'
 expect no_theta 'theta: must be a non-empty list' '{"name": "bad", "states": ["x1"], "theta": [], "phi": [[]]}'
-expect bad_state_name 'states: "sin" is not a C identifier' '{"name": "bad", "states": ["sin"], "theta": ["t"], "phi": [["1"]]}'
+expect bad_state_name "states: 'sin' is std or a name <cmath>" '{"name": "bad", "states": ["sin"], "theta": ["t"], "phi": [["1"]]}'
 expect damping_type 'damping: must be true or false' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"damping\": 1}"
-expect keyword_name 'name: missing, or not a C identifier' '{"name": "int", "states": ["x1"], "theta": ["t"], "phi": [["x1"]]}'
+expect keyword_name "name: 'int' is a C/C++ keyword" '{"name": "int", "states": ["x1"], "theta": ["t"], "phi": [["x1"]]}'
 expect not_object 'must be a JSON object' '[1, 2]'
 ok="{$good, \"phi\": [[\"x1\"], [\"0\"]]}"
 expect bad_step "--step 'midpoint' is not 'euler' or 'rk4'" "$ok" --step midpoint
 expect bad_lang "--lang 'fortran' is not 'cpp', 'c' or 'mex'" "$ok" --lang fortran
 expect bad_scalar "--scalar 'half' is not 'double' or 'float'" "$ok" --scalar half
-expect bad_name "--name 'int' is not a C identifier" "$ok" --name int
+expect bad_name "--name 'int' is a C/C++ keyword" "$ok" --name int
 expect unknown_option 'unrecognised\|extras\|--frobnicate' "$ok" --frobnicate
 
 # A file that does not exist.

@@ -1,5 +1,6 @@
 #include "convex/poly.hpp"
 
+#include "emit/expression.hpp"
 #include "emit/numbers.hpp"
 
 #include <cln/dfloat.h>
@@ -67,15 +68,7 @@ void check_magnitudes(const GiNaC::ex& e, const std::string& key) {
 }
 
 GiNaC::ex parse_expr(const std::string& text, const GiNaC::symtab& table, const std::string& key) {
-  GiNaC::parser reader(table, true);
-  GiNaC::ex e;
-  try {
-    e = reader(text);
-  } catch (const std::exception& ex) {
-    std::string why = ex.what();
-    if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
-    throw InputError(key + ": cannot parse '" + text + "' (" + why + ")");
-  }
+  const GiNaC::ex e = read_expression(text, table, key, "");  // decimals exactly (emit/expression.hpp); tables vary (--check: states)
   check_magnitudes(e, key);
   return e;
 }

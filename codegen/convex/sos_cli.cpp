@@ -1,6 +1,8 @@
 // tfgen sos: density synthesis (spec 3.3-3.4) and --check (spec 3.5).
 #include "convex/sos_cli.hpp"
 
+#include "cli/option_rules.hpp"
+
 #include "convex/certificate.hpp"
 #include "convex/convex.hpp"
 #include "convex/emit.hpp"
@@ -418,6 +420,8 @@ int run_sos(int argc, char** argv) {
   add_variant_options(app, va);
   if (const auto rc = parse_subcommand(app, argc, argv)) return *rc;
   a.variant = variant_of(app, va);
+  if (app.count("--check") && a.check.empty()) throw InputError("--check is empty (give the controller, e.g. --check \"u=-x1\")");
+  if (app.count("--certificate") && a.certificate.empty()) throw InputError("--certificate is empty (give a certificate file)");
   a.jacobian = va.jacobian;
   a.mex = va.mex();
   if (cert_opt->count() && a.certificate.empty()) throw InputError("--certificate: needs a certificate file, got ''");
@@ -428,11 +432,14 @@ int run_sos(int argc, char** argv) {
     throw InputError("--solver-seconds: has no effect with --certificate (the check runs no solver)");
   if (!a.certificate.empty()) refuse_variant(app, "--certificate");
   if (!a.check.empty()) refuse_variant(app, "--check");
+  for (const char* o : {"--out", "--digits"})  // the one rule for options (cli/option_rules.hpp)
+    cli::needs(app, o, a.check.empty() && a.certificate.empty(), "a synthesis, not --check or --certificate");
   if (a.stats && (!a.check.empty() || !a.certificate.empty()))
     throw InputError("--stats times a synthesis and needs neither --check nor --certificate (it has no effect there)");
   if (!a.certificate.empty()) return verify_certificate_file(a.certificate, a.file);
   if (a.file.empty()) throw InputError("FILE: a problem file is required");
   const Problem pr = read_problem(a.file);
+  check_variant_name(va, a.file, pr.name);
   check_density(pr);
   if (!a.check.empty()) return run_check(pr, a);
   return run_synthesis(pr, a);
