@@ -20,12 +20,6 @@ namespace {
 
 using nlohmann::ordered_json;
 
-std::string text(const GiNaC::ex& e) {
-  std::ostringstream s;
-  s << e;
-  return s.str();
-}
-
 struct Reader {
   const Problem& pr;
   GiNaC::symtab table;  // states and theta
