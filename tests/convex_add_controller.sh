@@ -50,33 +50,35 @@ refuse "N does not apply to a strict-feedback PROBLEM file" "kkk PROBLEM $src/ex
 refuse "unknown arguments: FOO" "kkk PROBLEM $src/examples/strict/kkk_x1sq.json KIND strict FOO"
 refuse "the problem file's \"name\" is 'ex6_4', not 'other'" "other PROBLEM $ex/ex6_4.json KIND sos"
 
-# build NAME FILE: builds tfgen_add_controller(NAME PROBLEM FILE KIND sos) in a scratch project
-# with the real tfgen ($5); rc of the build in brc, its log in $tmp/blog.
+# build NAME FILE [KIND]: builds tfgen_add_controller(NAME PROBLEM FILE KIND sos|KIND) in a scratch
+# project with the real tfgen ($5); rc of the build in brc, its log in $tmp/blog.
 build() {
-  printf 'cmake_minimum_required(VERSION 3.18)\nproject(t LANGUAGES NONE)\ninclude(%s/cmake/tfgenAddController.cmake)\nset_property(GLOBAL PROPERTY TFGEN_COMMAND %s)\ntfgen_add_controller(%s PROBLEM %s KIND sos LANG c)\n' \
-    "$src" "$tfgen" "$1" "$2" >"$tmp/CMakeLists.txt"
+  printf 'cmake_minimum_required(VERSION 3.18)\nproject(t LANGUAGES NONE)\ninclude(%s/cmake/tfgenAddController.cmake)\nset_property(GLOBAL PROPERTY TFGEN_COMMAND %s)\ntfgen_add_controller(%s PROBLEM %s KIND %s LANG c)\n' \
+    "$src" "$tfgen" "$1" "$2" "${3:-sos}" >"$tmp/CMakeLists.txt"
   rm -rf "$tmp/b"
   cmake -S "$tmp" -B "$tmp/b" >"$tmp/blog" 2>&1 && cmake --build "$tmp/b" --target "$1_tfgen" >>"$tmp/blog" 2>&1; brc=$?
 }
 tfgen=$5
 # The build fails unless the controller is certified, and leaves no header behind.
-/usr/bin/python3 - "$ex/ex6_4.json" "$tmp/unc.json" "$tmp/d7.json" <<'PY'
+/usr/bin/python3 - "$ex/ex6_4.json" "$tmp/unc.json" "$ex/pendulum.json" "$tmp/p10k.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1])); d["name"] = "unc"; d["f"] = ["x1", "0"]; d["density"]["b"] = "x1^2 + x2^2"
 d["density"]["c"]["degrees"] = [1]; json.dump(d, open(sys.argv[2], "w"))   # x1' = x1 is not controllable
-d = json.load(open(sys.argv[1])); d["density"]["c"]["degrees"] = [1, 2, 3, 4, 5, 6, 7]; d["density"]["alpha"] = 5
-json.dump(d, open(sys.argv[3], "w"))   # numerical only (docs/convex.md)
+# numerical only: K with ||K|| ~ 1e16 whose Lyapunov inequality fails exactly (tests/convex_verdicts.sh;
+# sos no longer writes a numerical-only controller: it ends not established before writing)
+d = json.load(open(sys.argv[3])); d["lmi"]["decay"] = 10000; json.dump(d, open(sys.argv[4], "w"))
 PY
 build unc "$tmp/unc.json"
 if [ $brc -ne 0 ] && tr '\n' ' ' <"$tmp/blog" | tr -s ' ' | grep -q "tfgen_add_controller(unc): no certified controller (tfgen: not established)" \
    && [ ! -e "$tmp/b/tfgen/unc/unc.h" ]; then echo "ok: build fails without a certified controller (not established)"
 else echo "FAIL: uncontrollable problem: brc=$brc $(tail -5 "$tmp/blog")"; rc=1; fi
-"$tfgen" sos "$tmp/d7.json" --out "$tmp/d7" >/dev/null 2>&1; trc=$?
-build ex6_4 "$tmp/d7.json"
-if [ $trc -ne 0 ] && [ $brc -ne 0 ] && [ -e "$tmp/d7/ex6_4.hpp" ] && [ ! -e "$tmp/b/tfgen/ex6_4/ex6_4.h" ] && [ ! -e "$tmp/b/tfgen/ex6_4/ex6_4.json" ]; then
-  echo "ok: numerical only (tfgen exit $trc, files written): the build fails and removes them"
-elif [ $trc -eq 0 ] && [ $brc -eq 0 ] && [ -e "$tmp/b/tfgen/ex6_4/ex6_4.h" ]; then echo "ok: c degrees 1..7 certified: the build succeeds"
-else echo "FAIL: c degrees 1..7: tfgen rc=$trc build rc=$brc $(tail -5 "$tmp/blog")"; rc=1; fi
+"$tfgen" lmi "$tmp/p10k.json" --out "$tmp/p10k" >/dev/null 2>&1; trc=$?
+build pendulum "$tmp/p10k.json" lmi
+if [ $trc -eq 3 ] && grep -q '"certified": "numerical"' "$tmp/p10k/pendulum.json" && [ $brc -ne 0 ] \
+   && tr '\n' ' ' <"$tmp/blog" | tr -s ' ' | grep -q "tfgen_add_controller(pendulum): no certified controller (tfgen: not established)" \
+   && [ ! -e "$tmp/b/tfgen/pendulum/pendulum.h" ] && [ ! -e "$tmp/b/tfgen/pendulum/pendulum.json" ]; then
+  echo "ok: numerical only (tfgen exit 3, files written, manifest numerical): the build fails and removes them"
+else echo "FAIL: lmi decay 10000: tfgen rc=$trc build rc=$brc $(tail -5 "$tmp/blog")"; rc=1; fi
 build ex6_4 "$ex/ex6_4.json"
 if [ $brc -eq 0 ] && [ -e "$tmp/b/tfgen/ex6_4/ex6_4.h" ]; then echo "ok: certified: the build succeeds"; else echo "FAIL: ex6_4 build: $(tail -5 "$tmp/blog")"; rc=1; fi
 exit $rc

@@ -84,6 +84,13 @@ def c0(w): w["c"][0] += " + 1/10"
 out("F_origin", c64, c0)
 def gram(w): q = w["blocks"][0]["gram"]; q[0][0] = str(-Fraction(q[0][0]))
 out("gram_indefinite", c64, gram)
+# the identity kept: (x1*x2)^2 = x1^2 * x2^2, so Q[3][3] -> -Q[3][3] with Q[2][4] = Q[4][2] += Q[3][3]
+# leaves z'Qz unchanged; only Q >= 0 fails
+def gram_id(w):
+    b = w["blocks"][0]; q = b["gram"]; t = Fraction(q[3][3])
+    assert b["basis"][2:5] == ["x1^2", "x1*x2", "x2^2"] and t > 0
+    q[2][4] = q[4][2] = str(Fraction(q[2][4]) + t); q[3][3] = str(-t)
+out("gram_identity_kept", c64, gram_id)
 def ident(w): q = w["blocks"][0]["gram"]; q[0][1] = q[1][0] = str(Fraction(q[0][1]) + Fraction(1, 1000))
 out("identity", c64, ident)
 def box(w): w["parameter_boxes"]["p"] = ["7/10", "14/10"]
@@ -96,7 +103,8 @@ for case in "b_indefinite|b: is not positive definite" "b_quartic|b: only quadra
             "alpha_small|integrability .*alpha\*2 = 2 <= D - 1 \+ n = 4" "alpha_negative|alpha: must be positive" \
             "a_negative|a: a\(0\) must be > 0" "a_state|a: a\(0\) must be > 0" "h_sign|h: positivity is proved only" "h_zero|h: h\(0\) must be > 0" \
             "f_origin|f\[1\]\(0, p\) must be 0" "F_origin|F = f a \+ g c\[1\]\(0, p\) must be 0" \
-            "gram_indefinite|not positive semidefinite: pivot 1 is negative" "identity|the identity G = .* does not hold" \
+            "gram_indefinite|not positive semidefinite: pivot 1 is negative" \
+            "gram_identity_kept|a Gram matrix is not positive semidefinite: pivot 4 is negative" "identity|the identity G = .* does not hold" \
             "box|misses parameter_boxes.p \[7/10, 7/5\]" "hash|problem_hash is not the hash" "weight|neither a positive constant"; do
   f=${case%%|*}; why=${case#*|}
   verdict 3 "^tfgen: not established: certificate rejected: .*$why" sos --certificate "$tmp/$f.json"
@@ -111,21 +119,35 @@ printf '{' >"$tmp/broken.json"
 verdict 2 "^tfgen: error: --certificate: '.*broken.json' is not valid JSON$" sos --certificate "$tmp/broken.json"
 verdict 2 "^tfgen: error: --certificate: needs a certificate file" sos --certificate ""
 
-# --- sos: certified only with an exact certificate. Example 6.4 with c of degrees 1..7 (alpha 5): the
-# rounded controller's Gram matrix has a negative pivot: numerical only, not established, exit 3 ---
+# --- numerical only: not established (exit 3), the files written and the manifest marked numerical.
+# sos no longer ends there from a problem file: synthesize() returns only a controller whose Gram
+# matrix is exact, input validation enforces every other hypothesis of the checker, and when every
+# retry fails it ends not established before writing anything (tests/convex_solver.sh). lmi still
+# does: the pendulum with decay 10000 gives a K (||K|| ~ 1e16) whose Lyapunov inequality fails
+# exactly (pivot 3 negative).
+$py - "$ex/pendulum.json" "$tmp/p10k.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["lmi"]["decay"] = 10000; json.dump(d, open(sys.argv[2], "w"))
+PY
+"$tfgen" lmi "$tmp/p10k.json" --out "$tmp/p10k" >"$tmp/p10k.txt" 2>"$tmp/p10k.err"; rc=$?
+if [ $rc -eq 3 ] && [ "$(wc -l <"$tmp/p10k.err")" -eq 1 ] \
+   && grep -qF "exact LDL^T: fails, -(P(A+BK) + (A+BK)'P + 2 lambda P): pivot 3 is negative" "$tmp/p10k.txt" \
+   && grep -qxF "tfgen: not established: the synthesised K has no exact certificate (numerical only: -(P(A+BK) + (A+BK)'P + 2 lambda P): pivot 3 is negative); its files are written, marked numerical" "$tmp/p10k.err" \
+   && [ -s "$tmp/p10k/pendulum.hpp" ] && grep -q '"certified": "numerical"' "$tmp/p10k/pendulum.json"; then
+  ok "lmi decay 10000: numerical only, exit 3, files written, manifest numerical"
+else bad "lmi decay 10000: rc=$rc $(tail -2 "$tmp/p10k.txt") $(cat "$tmp/p10k.err")"; fi
+# --check of a controller with no exact certificate and no point with G < 0: not established, saying
+# what was tried. Example 6.4 with c of degrees 1..7 (alpha 5); u7 is the controller tfgen sos emitted
+# for it before the synthesis retries (then "numerical only: pivot 6 is negative"; the retries now
+# certify another), hard-coded from c[0] of that run's ex6_4.certificate.json.
 $py - "$ex/ex6_4.json" "$tmp/d7.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1])); d["density"]["c"]["degrees"] = [1, 2, 3, 4, 5, 6, 7]; d["density"]["alpha"] = 5
 json.dump(d, open(sys.argv[2], "w"))
 PY
-"$tfgen" sos "$tmp/d7.json" --out "$tmp/d7" >"$tmp/d7.txt" 2>"$tmp/d7.err"; rc=$?
-if [ $rc -eq 3 ] && grep -q "^certificate: numerical only: pivot 6 is negative" "$tmp/d7.txt" \
-   && grep -q "^tfgen: not established: no exact certificate for the emitted controller (numerical only: pivot 6" "$tmp/d7.err" \
-   && grep -q '"certified": "numerical"' "$tmp/d7/ex6_4.json"; then ok "degrees 1..7: numerical only, exit 3, manifest numerical"
-else bad "degrees 1..7: rc=$rc $(tail -2 "$tmp/d7.txt") $(cat "$tmp/d7.err")"; fi
-verdict 3 "certificate rejected: a Gram matrix is not positive semidefinite: pivot 6" sos --certificate "$tmp/d7/ex6_4.certificate.json"
-# --check of that controller: no exact certificate, no point with G < 0: not established, saying what was tried
-u7=$($py -c "import json;print(json.load(open('$tmp/d7/ex6_4.certificate.json'))['c'][0])")
+u7="-29011/50000*x2 - 11801/10000*x1 - 75711/1000000*x2^3 - 3043/250000000000*x2^4 - 23909/50000000000000000*x2^5"
+u7="$u7 - 43013/100000000000000000*x1*x2^4 - 1979/5000000000000000*x1^2*x2^3 - 37717/100000000000000000*x1^3*x2^2"
+u7="$u7 - 4901/25000000000000000*x1^4*x2"
 verdict 3 "^tfgen: not established: no certificate \(the Gram search .*pivot 6 is negative\) and no counterexample: the degree-2 part of G sampled .* G >= 0 at each$" \
   sos "$tmp/d7.json" --check "u=$u7"
 
