@@ -35,19 +35,22 @@ if [ $rc -eq 0 ] && grep -q "^controller: from .*c of degree at most" "$tmp/d12.
    && "$tfgen" sos --certificate "$tmp/d12/ex6_4.certificate.json" >/dev/null; then ok "degrees 1..12, alpha 7: retried at lower degrees, certified exactly"
 else bad "degrees 1..12: rc=$rc $(grep -v '^G\|^l1\|^retried' "$tmp/d12.txt" | tail -4)"; fi
 
-# --- LMI: decay 20 on the pendulum (scaled and re-centred), checked exactly here:
-# Routh-Hurwitz on det(sI - (A + BK + 20I)) in rationals, A and B the exact Jacobians ---
-if "$tfgen" lmi "$src/examples/convex/pendulum.json" --decay 20 --out "$tmp/l20" >"$tmp/l20.txt" 2>&1 && grep -q "exact LDL^T: holds" "$tmp/l20.txt"
-then ok "lmi pendulum --decay 20"; else bad "lmi decay 20: $(tail -2 "$tmp/l20.txt")"; fi
-$py - "$tmp/l20/pendulum.json" <<'PY' && ok "decay 20: every pole of A+BK left of -20 (exact Routh-Hurwitz)" || bad "decay 20: exact pole check"
+# --- LMI: decay 20 on the pendulum (scaled and re-centred), and decay 200 (||K|| ~ 1e7: the double eigenvalue
+# checks miss by rounding, the exact LDL^T certifies), checked exactly here: Routh-Hurwitz on
+# det(sI - (A + BK + lam I)) in rationals, A and B the exact Jacobians ---
+for lam in 20 200; do
+if "$tfgen" lmi "$src/examples/convex/pendulum.json" --decay $lam --out "$tmp/l$lam" >"$tmp/l$lam.txt" 2>&1 && grep -q "exact LDL^T: holds" "$tmp/l$lam.txt"
+then ok "lmi pendulum --decay $lam: certified, exit 0"; else bad "lmi decay $lam: $(tail -2 "$tmp/l$lam.txt")"; fi
+$py - "$tmp/l$lam/pendulum.json" $lam <<'PY' && ok "decay $lam: every pole of A+BK left of -$lam (exact Routh-Hurwitz)" || bad "decay $lam: exact pole check"
 import json, sys
 from fractions import Fraction as F
 d = F(7, 100) - F(1, 400)                        # 7/100 - cos(0)^2/400
 A = [[0, 1, 0, 0], [0, 0, -F(981, 40000) / d, 0], [0, 0, 0, 1], [0, 0, F(20601, 20000) / d, 0]]
 B = [0, F(1, 30) / d, 0, -F(1, 20) / d]
+lam = F(sys.argv[2])
 K = [F(v) for v in json.load(open(sys.argv[1]))["controller"]["K_exact"][0]]
 n = 4
-M = [[F(A[i][j]) + B[i] * K[j] + (20 if i == j else 0) for j in range(n)] for i in range(n)]
+M = [[F(A[i][j]) + B[i] * K[j] + (lam if i == j else 0) for j in range(n)] for i in range(n)]
 def charpoly(M):  # Faddeev-LeVerrier: s^n + c1 s^(n-1) + ... + cn
     n = len(M); c = [F(1)]; Mk = [[F(0)] * n for _ in range(n)]
     for k in range(1, n + 1):
@@ -66,6 +69,7 @@ def hurwitz(c):  # Routh array: every first-column entry > 0
     return len(first) == n + 1 and all(v > 0 for v in first)
 sys.exit(0 if hurwitz(charpoly(M)) else 1)
 PY
+done
 
 # --- Negative verdicts: not established (exit 3), never "exists" ---
 "$tfgen" lmi "$src/examples/convex/pendulum.json" --gain-bound 1 --out "$tmp/g1" >"$tmp/g1.txt" 2>"$tmp/g1e"; rc=$?

@@ -251,7 +251,10 @@ LmiCheck check_lmi(const RatMatrix& Ar, const RatMatrix& Br, const Eigen::Matrix
   const Definiteness dp = ldl_definiteness(Pr), dl = ldl_definiteness(neg);
   c.exact = dp.pd && dl.pd;
   c.why = !dp.pd ? "P: " + dp.why : !dl.pd ? "-(P(A+BK) + (A+BK)'P + 2 lambda P): " + dl.why : "";
-  c.ok = c.exact && c.max_real_eig < -lambda && c.min_eig_P > 0 && c.max_eig_lyap < 0;
+  // The exact LDL^T is the proof: P > 0 and P(A+BK) + (A+BK)'P + 2 lambda P < 0 put every eigenvalue of
+  // A+BK left of -lambda (Lyapunov). The double eigenvalues are reported beside it; with ||K|| ~ 1e7 they
+  // can miss by rounding, which must not veto a certificate that holds.
+  c.ok = c.exact;
   return c;
 }
 
