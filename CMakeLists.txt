@@ -1,4 +1,12 @@
 cmake_minimum_required(VERSION 3.18)
+# -DTFGEN_SANITIZE=ON: everything built by clang with AddressSanitizer and
+# UBSan (findings abort), and with libFuzzer's coverage so that the same
+# build also links the fuzz targets of tests/fuzz (docs/testing.md).
+option(TFGEN_SANITIZE "Build with clang, ASan + UBSan and the fuzz targets (scripts/sanitize.sh)" OFF)
+if(TFGEN_SANITIZE AND NOT CMAKE_CXX_COMPILER)
+  set(CMAKE_C_COMPILER clang)
+  set(CMAKE_CXX_COMPILER clang++)
+endif()
 project(tfgen VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -16,6 +24,14 @@ find_package(CLI11 CONFIG REQUIRED)
 
 option(TFGEN_BUILD_TESTS "Build the tests" ON)
 option(TFGEN_BUILD_BENCH "Build the benchmarks" ON)
+if(TFGEN_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TFGEN_SANITIZE needs clang++ (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(codegen)
 # tfgen_add_controller() in the source tree: the tfgen target and the

@@ -314,3 +314,6 @@ target_link_libraries(strict_ref PRIVATE PkgConfig::GINAC nlohmann_json::nlohman
 add_test(NAME strict_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/strict_run.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim>
   $<TARGET_FILE:strict_ref> ${PROJECT_SOURCE_DIR})
 set_tests_properties(strict_run PROPERTIES TIMEOUT 900)
+
+# --- Fuzz targets and their regression inputs (docs/testing.md) ---------------
+add_subdirectory(fuzz)

@@ -4,8 +4,11 @@
 # state --basin) run unsharded and as 4 shards through GNU parallel, then
 # `tfsim merge`d into the same --out: every report file is the same bytes
 # (report.json, report.md, CSVs, figure scripts and PNGs); merging with a
-# missing, a duplicated or a foreign shard, or shards of another N, fails
-# with exit 2 and one line and writes nothing; bad --shard values, and
+# missing, a duplicated or a foreign shard (the line names the setting that
+# differs), shards of another N, or an edited shard file (the line names the
+# file and the key) fails with exit 2 and one line and writes nothing; a
+# shard with its options in another order or its paths spelled otherwise
+# (./, relative or absolute) is of the same sweep; bad --shard values, and
 # --shard without its sweep, exit 2 with one line.
 set -u
 tfgen=$1; tfsim=$2; src=$3
@@ -116,7 +119,52 @@ fails_with "another sweep" "$tfsim" merge --out "$tmp/m4" "$d/s1" "$tmp/sensitiv
 "${basin[@]}" --shard 2/3 --out "$tmp/of3" --quiet || bad "shard of 3"
 fails_with "of 4 shards" "$tfsim" merge --out "$tmp/m5" "$d/s1" "$tmp/of3" "$d/s3" "$d/s4"
 fails_with "has no shard.json" "$tfsim" merge --out "$tmp/m6" "$d/s1" "$d/s2" "$d/s3" "$d/ref"
-for m in m1 m2 m3 m4 m5 m6; do [ -e "$tmp/$m" ] && bad "a failed merge wrote $tmp/$m"; done
+# The sweep's meaning, not its spelling: a shard run with the options in
+# another order and the problem file as ./../convex/... from another
+# directory merges with the others into the same bytes.
+d=$tmp/basin
+(cd "$ex/../strict" && "$tfsim" state ./../convex/ex7_3.json --threads 1 --t-end 20 --seed 5 --samples 150 \
+   --basin x1=-2:2,x2=-2:2 --param p=0.7,1.3 --controller "$tmp/ex7_3/ex7_3.hpp" --shard 3/4 --out "$tmp/reordered" --quiet) \
+  || bad "reordered shard"
+rm -rf "$d/out"  # the report names its --out: merged again into the same one
+"$tfsim" merge --out "$d/out" "$d/s1" "$d/s2" "$tmp/reordered" "$d/s4" >"$tmp/m0log" 2>&1 \
+  && n=$(same "$d/ref" "$d/out") && ok "a shard with reordered options and ./ paths merges: $n files byte for byte" \
+  || bad "reordered options or ./ paths: $n $(tail -2 "$tmp/m0log")"
+# A different sweep is refused naming the setting that differs.
+fails_with "another sweep than $d/s1: --tol '2e-3' there, not given in $d/s1" \
+  "$tfsim" merge --out "$tmp/m7" "$d/s1" "$tmp/foreign" "$d/s3" "$d/s4"
+fails_with "another sweep than $d/s1: a sensitivity sweep there, a basin sweep in $d/s1" \
+  "$tfsim" merge --out "$tmp/m8" "$d/s1" "$tmp/sensitivity/s2" "$d/s3" "$d/s4"
+# tampered SRC EXPECTED PYTHON: shard 2 of the basin edited by PYTHON (j: its JSON) is refused naming the file and the key.
+tampered() {
+  local name=$1 want=$2 edit=$3
+  rm -rf "$tmp/t_$name"; cp -r "$d/s2" "$tmp/t_$name"
+  $py -c "import json; p='$tmp/t_$name/shard.json'; j=json.load(open(p)); $edit; open(p,'w').write(json.dumps(j))"
+  fails_with "$tmp/t_$name/shard.json: $want" "$tfsim" merge --out "$tmp/mt_$name" "$d/s1" "$tmp/t_$name" "$d/s3" "$d/s4"
+  [ -e "$tmp/mt_$name" ] && bad "the refused merge ($name) wrote its --out"
+}
+tampered shards '"shards" is not a whole number' "j['shards'] = '4'"
+tampered shard '"shard" is not in 1..4' "j['shard'] = 9"
+tampered identity '"identity" does not match its settings' "j['identity'] = '0123456789abcdef'"
+tampered settings '"identity" does not match its settings' "j['settings'][0] = ['--seed', '6']"
+tampered items '"items" is not a list' "j['items'] = {}"
+tampered index '"items\[0\].index" 0 is not an item of shard 2/4' "j['items'][0]['index'] = 0"
+tampered outcome '"items\[1\].result.outcome" is not what a basin sweep writes' "j['items'][1]['result']['outcome'] = 7"
+tampered stats '"items\[2\].result.stats" is not what a basin sweep writes' "j['items'][2]['result']['stats'] = 'x'"
+tampered x0 '"items\[3\].result.x0" has 3 values, the other samples 2' "j['items'][3]['result']['x0'].append(1.0)"
+tampered noargv '"argv" is missing' "del j['argv']"
+rm -rf "$tmp/t_array"; cp -r "$d/s2" "$tmp/t_array"; $py -c "import json; p='$tmp/t_array/shard.json'; j=json.load(open(p)); open(p,'w').write(json.dumps([j]))"
+fails_with "$tmp/t_array/shard.json is not a shard file: not a JSON object" "$tfsim" merge --out "$tmp/m11" "$d/s1" "$tmp/t_array" "$d/s3" "$d/s4"
+rm -rf "$tmp/t_json"; cp -r "$d/s2" "$tmp/t_json"; head -c 300 "$d/s2/shard.json" >"$tmp/t_json/shard.json"
+fails_with "$tmp/t_json/shard.json is not a shard file: not valid JSON (at byte" "$tfsim" merge --out "$tmp/m9" "$d/s1" "$tmp/t_json" "$d/s3" "$d/s4"
+grep -q "json.exception" "$tmp/e" && bad "raw library text: $(cat "$tmp/e")"
+# A shard whose command no longer runs (its problem file edited away in
+# argv, the identity intact): the command's own refusal, and no --out.
+rm -rf "$tmp/t_argv"; cp -r "$d/s1" "$tmp/t_argv"
+$py -c "import json; p='$tmp/t_argv/shard.json'; j=json.load(open(p)); j['argv'] = [a.replace('ex7_3.json', 'missing.json') for a in j['argv']]; open(p,'w').write(json.dumps(j))"
+"$tfsim" merge --out "$tmp/m10" "$tmp/t_argv" "$d/s2" "$d/s3" "$d/s4" >/dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] && [ ! -e "$tmp/m10" ] && ok "a merge whose command refuses (exit 2) leaves no --out" || bad "merge with a broken argv: rc $rc, --out left: $(ls "$tmp/m10" 2>/dev/null | head -3)"
+for m in m1 m2 m3 m4 m5 m6 m7 m8 m9 m11; do [ -e "$tmp/$m" ] && bad "a failed merge wrote $tmp/$m"; done
 ok "no failed merge wrote its --out"
 
 # Bad --shard values and --shard without its sweep: nothing written.

@@ -235,9 +235,13 @@ int merge_main(int argc, char** argv) {
   for (std::string& s : args) av.push_back(s.data());
   av.push_back(nullptr);
   const int ac = static_cast<int>(args.size());
-  if (set.cmd.kind == "building") return building_main(ac, av.data(), &set);
-  if (set.cmd.kind == "basin") return state_main(ac, av.data(), &set);
-  return tfsim_main(ac, av.data(), &set);
+  std::error_code ec;
+  const bool had_out = fs::exists(out, ec);
+  const int rc = set.cmd.kind == "building" ? building_main(ac, av.data(), &set)
+                 : set.cmd.kind == "basin"  ? state_main(ac, av.data(), &set)
+                                            : tfsim_main(ac, av.data(), &set);
+  if (rc == 2 && !had_out) fs::remove_all(out, ec);  // a refused merge leaves no --out
+  return rc;
 }
 
 }  // namespace

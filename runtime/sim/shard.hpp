@@ -4,7 +4,10 @@
 // writes them to OUT/shard.json; `tfsim merge` checks that N shards of one
 // sweep are all there once, and hands their items back to the command that
 // writes the report. The sweep's identity is a hash of the tfsim version,
-// the kind of sweep and the command line without --shard and --out.
+// the kind of sweep and its settings: the command line without --shard and
+// --out, normalised (options sorted by name, repeated ones in their order;
+// paths that exist made canonical), so that the same sweep typed in
+// another order or with ./build for build is the same sweep.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -26,18 +29,27 @@ Shard parse_shard(const std::string& text);
 
 // The command line of a sweep: argv without --shard (argv[0] kept), and
 // where the value of --out is, so that merge can put its own there.
+// One setting of a sweep: an option and its value ({"--tol", "2e-3"}), a
+// flag ({"--quiet"}) or an argument ({"", "FILE"}).
+using Setting = std::vector<std::string>;
+
 struct SweepCommand {
   std::string kind;  // "sensitivity", "building", "basin"
   std::vector<std::string> argv;
   int out_at = -1;   // argv[out_at] is the --out value ("--out=DIR": the whole token)
+  std::vector<Setting> settings;  // normalised (sweep_command), what the identity hashes
+  std::string version;            // "tfsim X.Y.Z" that ran it
   std::string identity() const;
   std::vector<std::string> with_out(const std::string& out) const;
 };
 SweepCommand sweep_command(const std::string& kind, int argc, char** argv);
 
-// OUT/shard.json: {"sweep": kind, "identity", "tfsim", "command", "shard": I,
-// "shards": N, "items": [{"index": k, "result": ...}, ...]}, written to a
-// temporary name and renamed.
+// The settings of argv (without argv[0], --shard and --out), normalised.
+std::vector<Setting> normalised_settings(const std::vector<std::string>& argv, int out_at);
+
+// OUT/shard.json: {"sweep": kind, "identity", "tfsim", "argv", "out_at",
+// "settings", "shard": I, "shards": N, "items": [{"index": k, "result":
+// ...}, ...]}, written to a temporary name and renamed.
 void write_shard(const std::string& out, const SweepCommand& cmd, const Shard& s, const nlohmann::json& items);
 
 // What merge read: the command of the sweep, and every item's result with
@@ -54,8 +66,9 @@ struct ShardSet {
   const MergedItem& at(long long item) const;
 };
 // Reads DIR/shard.json of every directory; BadInput (one line) when one is
-// missing or unreadable, belongs to another sweep or another N, a shard
-// number comes twice, or one of 1..N is not there.
+// missing, unreadable or not a shard file (naming the file and the key),
+// belongs to another sweep (naming the setting that differs) or another N,
+// a shard number comes twice, or one of 1..N is not there.
 ShardSet load_shards(const std::vector<std::string>& dirs);
 
 // How a sweep's command runs: all items (no --shard), one shard's items,
