@@ -4,6 +4,7 @@
 #include <cln/rational.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -201,7 +202,9 @@ CheckResult check_certificate(const nlohmann::ordered_json& cert) {
       return r;
     }
   } catch (const std::exception& e) {
-    r.why = std::string("malformed certificate: ") + e.what();
+    std::string what = e.what();  // its first line (GiNaC's parse errors add one with their source location)
+    what.resize(std::min(what.find('\n'), what.size()));
+    r.why = "malformed certificate: " + what;
     return r;
   }
   r.ok = true;

@@ -3,8 +3,8 @@
 # regressions/TARGET/ is handed to the target's replay driver (the fuzz
 # target without libFuzzer: it aborts on a finding), and to the command
 # line that reads such a file, which must refuse it with exactly one line
-# on stderr ("error: ..."), exit 2 (or the code regressions/TARGET/expected
-# gives as "NAME RC") and nothing written.
+# on stderr ("error: ..."), exit 2 (or the codes regressions/TARGET/expected
+# gives as "NAME RC[,RC]": then one line of output in all) and nothing written.
 #   replay.sh TFGEN TFSIM REGRESSIONS_DIR REPLAY_BIN_DIR
 set -u
 tfgen=$(realpath "$1"); tfsim=$(realpath "$2"); regs=$(realpath "$3"); bin=$(realpath "$4")
@@ -33,9 +33,11 @@ for dir in "$regs"/*/; do
     rm -rf "$tmp/out" "$tmp/s"
     # shellcheck disable=SC2046
     (cd "$tmp" && timeout 120 $(command_for "$t" "$f" "$tmp/out") >"$tmp/o" 2>"$tmp/e"); rc=$?
-    if [ $rc -ne "$want" ]; then
+    if ! [[ ",$want," == *",$rc,"* ]]; then
       echo "FAIL: $t/$name: exit $rc, expected $want: $(head -3 "$tmp/e")"; fails=$((fails+1))
-    elif [ "$want" -eq 2 ] && { [ "$(wc -l <"$tmp/e")" -ne 1 ] || ! grep -q "error: " "$tmp/e"; }; then
+    elif [ $rc -eq 2 ] && { [ "$(wc -l <"$tmp/e")" -ne 1 ] || ! grep -q "error: " "$tmp/e"; }; then
+      echo "FAIL: $t/$name: not one error line: $(head -3 "$tmp/e")"; fails=$((fails+1))
+    elif [ $rc -ne 2 ] && [ "$(cat "$tmp/o" "$tmp/e" | wc -l)" -ne 1 ]; then
       echo "FAIL: $t/$name: not one error line: $(head -3 "$tmp/e")"; fails=$((fails+1))
     elif [ -e "$tmp/out" ]; then
       echo "FAIL: $t/$name: the refusal wrote $tmp/out"; fails=$((fails+1))
