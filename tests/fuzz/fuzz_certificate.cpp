@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   nlohmann::ordered_json j;
   try {
     j = nlohmann::ordered_json::parse(data, data + size);
-  } catch (const nlohmann::json::parse_error&) {
+  } catch (const nlohmann::json::exception&) {  // parse_error, or out_of_range 406 (1e400)
     return 0;  // not JSON: the command line's one line ("is not valid JSON")
   }
   TFGEN_FUZZ_RUN(tfgen::InputError, {
