@@ -180,7 +180,7 @@ GroundMotion read_at2(const std::string& path) {
   GroundMotion g;
   g.dt = dt;
   g.name = std::filesystem::path(path).stem().string();
-  g.acc.reserve(npts);
+  g.acc.reserve(static_cast<std::size_t>(std::min(npts, 1L << 20)));  // NPTS is the file's claim, checked below
   while (std::getline(in, line)) {
     ++ln;
     if (!line.empty() && line.back() == '\r') line.pop_back();
