@@ -29,7 +29,7 @@ if(TFGEN_SANITIZE)
     message(FATAL_ERROR "TFGEN_SANITIZE needs clang++ (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}")
   endif()
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-                      -fsanitize=fuzzer-no-link)
+                      -fsanitize=fuzzer-no-link -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tests/fuzz/ubsan_ignore.txt)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
