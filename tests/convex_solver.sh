@@ -117,15 +117,15 @@ bigcheck "^tfgen: error: --check: the number about -?1e400 is outside" sos "$ex6
 bigcheck "^tfgen: error: --check: the number about -?1e120 is outside" sos "$ex64" --check "u=-(10^60*x1)^2"
 bigcheck "^tfgen: error: --check: the number about 1e-200 is outside" sos "$ex64" --check "u=-1e-200*x1"
 sed 's/"b": "3\*x1^2/"b": "3*10^200*x1^2/' "$ex64" >"$tmp/bigb.json"
-bigcheck "^tfgen: error: density.b: the number about 3e200 is outside" sos "$tmp/bigb.json" --out "$tmp/bb"
+bigcheck "^tfgen: error: [^ ]*: density.b: the number about 3e200 is outside" sos "$tmp/bigb.json" --out "$tmp/bb"
 sed 's/"b": "3\*x1^2/"b": "10^60*x1^2/; s/2\*x2^2"/10^(-60)*x2^2"/' "$ex64" >"$tmp/span.json"
-bigcheck "^tfgen: error: density.b: its coefficients span more than 100 decades" sos "$tmp/span.json" --out "$tmp/bb"
+bigcheck "^tfgen: error: [^ ]*: density.b: its coefficients span more than 100 decades" sos "$tmp/span.json" --out "$tmp/bb"
 sed 's/"x2 - x1^3 + x1^2"/"x2 - 1e150*x1^3 + x1^2"/' "$ex64" >"$tmp/bigf.json"
-bigcheck "^tfgen: error: f\[0\]: the number about -1e150 is outside" sos "$tmp/bigf.json" --out "$tmp/bb"
-bigcheck "^tfgen: error: density.alpha: the number about 1e300 is outside" sos <(sed 's/"alpha": 4/"alpha": "1e300"/' "$ex64") --out "$tmp/bb"
+bigcheck "^tfgen: error: [^ ]*: f\[0\]: the number about -1e150 is outside" sos "$tmp/bigf.json" --out "$tmp/bb"
+bigcheck "^tfgen: error: [^ ]*: density.alpha: the number about 1e300 is outside" sos <(sed 's/"alpha": 4/"alpha": "1e300"/' "$ex64") --out "$tmp/bb"
 bigcheck "^tfgen: error: --decay: the number about 1e200 is outside" lmi "$src/examples/convex/pendulum.json" --decay 1e200 --out "$tmp/bb"
 printf '%s' "{$H, \"f\": [\"x2\", \"0\"], \"lmi\": {\"A\": [[0, 1], [\"1e300\", 0]], \"B\": [[0], [1]]}}" >"$tmp/biga.json"
-bigcheck "^tfgen: error: lmi.A\[1\]\[0\]: the number about 1e300 is outside" lmi "$tmp/biga.json" --out "$tmp/bb"
+bigcheck "^tfgen: error: [^ ]*: lmi.A\[1\]\[0\]: the number about 1e300 is outside" lmi "$tmp/biga.json" --out "$tmp/bb"
 
 # --- Signals: SIGTERM / SIGHUP during a solve kill CSDP and remove tfgen-csdp-* ---
 # (env --default-signal=INT: a background job of a script starts with SIGINT ignored)

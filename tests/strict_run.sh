@@ -92,6 +92,12 @@ for integ in auto rosenbrock; do
          and s['lyapunov']['identity']['error'] > 10 * s['lyapunov']['identity']['tolerance']" \
     && ok "$integ, another plant: $(head -1 "$tmp/out.txt"), exit 1" || bad "$integ, another plant: rc $rc $(cat "$tmp/out.txt")"
 done
+# Bounded on the clock: the other plant over 1000 s (about 150M steps with auto) stops at --max-wall, exit 1.
+"$tfsim" strict "$ex/kkk_x1sq.json" --controller "$tmp/gen/kkk_x1sq/kkk_x1sq.hpp" --plant "$tmp/gen/other/kkk_other_plant.hpp" \
+  --theta theta1=2 --t-end 1000 --max-wall 2 --out "$tmp/other_wall" --no-plots >"$tmp/out.txt" 2>"$tmp/err.txt"; rc=$?
+[ $rc = 1 ] && q "$tmp/other_wall/summary.json" "s['status'] == 'stopped' and s['run']['t_reached'] < 1000" \
+  && ok "another plant, --t-end 1000 --max-wall 2: stopped, exit 1: $(head -c 120 "$tmp/err.txt")" \
+  || bad "--max-wall: rc $rc $(cat "$tmp/out.txt" "$tmp/err.txt")"
 # The designed plant with every integrator: the identity holds to the tolerance derived from its settings.
 for integ in adaptive rosenbrock rk4; do
   "$tfsim" strict "$ex/pendulum.json" --controller "$tmp/gen/pendulum/pendulum.hpp" ${args[pendulum]/--t-end 40/--t-end 10} \
@@ -166,6 +172,8 @@ not a finite number|$ex/kkk_x1sq.json --controller $k --theta theta1=x
 cannot read problem file|$tmp/nothere.json --controller $k --theta theta1=2
 plant|$ex/kkk_x1sq.json --controller $k --theta theta1=2 --plant $tmp/ref/pendulum/pendulum_plant.hpp
 --plant: cannot read header|$ex/kkk_x1sq.json --controller $k --theta theta1=2 --plant $tmp/nothere.hpp
+would write about .* above --max-output 2 GB|$ex/kkk_x1sq.json --controller $k --theta theta1=2 --t-end 0.5 --sample 1e-9
+--max-output must be >= 0|$ex/kkk_x1sq.json --controller $k --theta theta1=2 --max-output=-1
 --x0: phi\\[1\\]\\[1\\]: 'log(1 + x1)' is not defined at x(0) = (-1, 0, 0) (log of 0|$tmp/kkk_log.json --controller $l --theta theta1=2 --x0=-1,0,0
 --x0: phi\\[1\\]\\[1\\]: 'log(1 + x1)' is not defined at x(0) = (-2, 0, 0) (log of a negative|$tmp/kkk_log.json --controller $l --theta theta1=2 --x0=-2,0,0
 EOF

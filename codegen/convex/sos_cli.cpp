@@ -409,9 +409,9 @@ int run_sos(int argc, char** argv) {
   app.add_option("--out", a.out, "output directory (default .)");
   app.add_option("--digits", a.digits, "significant digits of the printed coefficients of c (default 5)")
       ->check(CLI::Range(2, 15));
-  auto* cert_opt = app.add_option("--certificate", a.certificate,
+  app.add_option("--certificate", a.certificate,
                                   "re-check a NAME.certificate.json without the solver (with FILE: and that it is FILE's problem)");
-  auto* check_opt = app.add_option("--check", a.check, "decide whether a given controller satisfies (6.18): \"u=EXPR\"");
+  app.add_option("--check", a.check, "decide whether a given controller satisfies (6.18): \"u=EXPR\"");
   double solver_s = kDefaultSolverSeconds;
   auto* solver_opt = app.add_option("--solver-seconds", solver_s,
                  fmt::format("wall-clock limit of the SDP solves, synthesis or --check (default {})", kDefaultSolverSeconds));
@@ -424,8 +424,6 @@ int run_sos(int argc, char** argv) {
   if (app.count("--certificate") && a.certificate.empty()) throw InputError("--certificate is empty (give a certificate file)");
   a.jacobian = va.jacobian;
   a.mex = va.mex();
-  if (cert_opt->count() && a.certificate.empty()) throw InputError("--certificate: needs a certificate file, got ''");
-  if (check_opt->count() && a.check.empty()) throw InputError("--check: needs \"INPUT=EXPR\" for each input, got ''");
   if (!a.certificate.empty() && !a.check.empty()) throw InputError("--check: re-checks a controller, --certificate a certificate: give one");
   set_solver_seconds(solver_s);
   if (solver_opt->count() && !a.certificate.empty())

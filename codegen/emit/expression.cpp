@@ -66,7 +66,9 @@ GiNaC::ex read_expression(const std::string& text, const GiNaC::symtab& table, c
   GiNaC::parser reader(table, true);
   try {
     return reader(exact);
-  } catch (const GiNaC::pole_error&) {  // GiNaC evaluates as it reads: log(0), tan(Pi/2)
+  } catch (const GiNaC::pole_error& e) {  // GiNaC evaluates as it reads: 1/0, log(0)
+    if (std::string(e.what()).find("division by zero") != std::string::npos)
+      throw InputError(key + ": '" + text + "' divides by zero");
     throw InputError(key + ": '" + text + "' is not defined (a pole, e.g. log(0))");
   } catch (const std::exception& e) {
     const std::string why = e.what();

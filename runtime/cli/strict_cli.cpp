@@ -10,6 +10,7 @@
 #include "sim/compile.hpp"
 #include "sim/csv_writer.hpp"
 #include "sim/manifest.hpp"
+#include "sim/output_limit.hpp"
 #include "sim/parse.hpp"
 #include "sim/progress.hpp"
 #include "strict/plant.hpp"
@@ -43,8 +44,8 @@ struct Args {
   std::string problem, controller, plant, out, reference = "sin:1,0.5", integrator = "auto", cache, cxx;
   std::vector<std::string> theta, c, kappa, gamma, x0, theta_hat0;
   double t_end = 20, dt = 1e-3, rtol = 1e-9, atol = 1e-12, sample = 0.01, bound = 1e6, transient = -1, v_tol = 1e-6,
-         max_wall = 0;
-  long long max_steps = 0;
+         max_wall = 60, max_output = kDefaultMaxOutput;
+  long long max_steps = 5000000;  // the bounds of every tfsim run (docs/runtime.md, Limits)
   bool no_plots = false, quiet = false;
   std::map<std::string, bool> given;  // options on the command line
 };
@@ -274,6 +275,9 @@ int run(const Args& a, const std::string& command) {
     plant = load(a.plant, a, "--plant"), info.plant = a.plant;
   }
   const Loop loop(runtime_problem(pr), plant, ctl, g, theta, ref);  // the last check of the input
+  const double rows = sample_rows(a.t_end, a.sample);
+  check_output_size(csv_bytes(rows, static_cast<double>(strict::trajectory_columns(loop).size())), a.max_output,
+                    fmt::format("trajectory.csv of {:.3g} rows", rows));
   make_out(out, pc);
   const RunSettings rs = run_settings(a);
 
@@ -331,8 +335,12 @@ int strict_main(int argc, char** argv) {
   app.add_option("--bound", a.bound, "|x_i| or |theta_hat_j| above this: diverged, the run stops (default 1e6)");
   app.add_option("--transient", a.transient, "max |e| is taken after this time (default t_end / 2)");
   app.add_option("--v-tol", a.v_tol, "V non-increasing: every rise below v_tol (1 + V(0)) (default 1e-6)");
-  app.add_option("--max-steps", a.max_steps, "stop after this many steps (default: no limit)");
-  app.add_option("--max-wall", a.max_wall, "stop after this many seconds (default: no limit)");
+  app.add_option("--max-steps", a.max_steps, "stop after this many steps (default 5e6; 0: no limit)");
+  app.add_option("--max-wall", a.max_wall, "stop after this many seconds of wall time (default 60; 0: no limit)");
+  std::string max_output;
+  auto* max_out = app.add_option("--max-output", max_output,
+                                 "refuse a run whose output is estimated above this many bytes (k, M, G suffixes; "
+                                 "default 2G; 0: no limit)");
   app.add_option("--plant", a.plant, "the true plant from this header (slots of NAME_plant.hpp) instead of the problem file's");
   app.add_flag("--no-plots", a.no_plots, "skip the PNG figures");
   app.add_flag("--quiet", a.quiet, "print nothing on success");
@@ -342,6 +350,7 @@ int strict_main(int argc, char** argv) {
   if (const int rc = parse_command_line(app, argc, argv, "tfsim strict"); rc >= 0) return rc;
   for (const char* o : {"--kappa", "--rtol", "--atol", "--transient"}) a.given[o] = app.count(o) > 0;
   try {
+    if (max_out->count() > 0) a.max_output = parse_output_limit(max_output);
     return run(a, command_line("tfsim strict", argc, argv));
   } catch (const BadInput& e) {
     std::fprintf(stderr, "tfsim strict: error: %s\n", e.what());
