@@ -95,7 +95,7 @@ done
 # Bounded on the clock: the other plant over 1000 s (about 150M steps with auto) stops at --max-wall, exit 1.
 "$tfsim" strict "$ex/kkk_x1sq.json" --controller "$tmp/gen/kkk_x1sq/kkk_x1sq.hpp" --plant "$tmp/gen/other/kkk_other_plant.hpp" \
   --theta theta1=2 --t-end 1000 --max-wall 2 --out "$tmp/other_wall" --no-plots >"$tmp/out.txt" 2>"$tmp/err.txt"; rc=$?
-[ $rc = 1 ] && q "$tmp/other_wall/summary.json" "s['status'] == 'stopped' and s['run']['t_reached'] < 1000" \
+[ $rc = 1 ] && q "$tmp/other_wall/summary.json" "s['status'] == 'limit' and s['run']['t_reached'] < 1000" \
   && ok "another plant, --t-end 1000 --max-wall 2: stopped, exit 1: $(head -c 120 "$tmp/err.txt")" \
   || bad "--max-wall: rc $rc $(cat "$tmp/out.txt" "$tmp/err.txt")"
 # The designed plant with every integrator: the identity holds to the tolerance derived from its settings.
