@@ -28,7 +28,7 @@ constexpr const char* IN_NAMES[N_IN] = {"y", "yr[0]", "yr[1]", "eta[1]", "eta[2]
 constexpr const char* PAR_NAMES[N_PAR] = {"k[1]", "k[2]", "c[1]", "d[1]", "Gamma[1][1]", "Gamma[1][2]", "Gamma[1][3]", "Gamma[1][4]", "Gamma[2][1]", "Gamma[2][2]", "Gamma[2][3]", "Gamma[2][4]", "Gamma[3][1]", "Gamma[3][2]", "Gamma[3][3]", "Gamma[3][4]", "Gamma[4][1]", "Gamma[4][2]", "Gamma[4][3]", "Gamma[4][4]", "gamma", "sgn_b"};
 constexpr const char* OUT_NAMES[N_OUT] = {"u", "theta_hat_dot[1]", "theta_hat_dot[2]", "theta_hat_dot[3]", "theta_hat_dot[4]", "rho_hat_dot", "eta_dot[1]", "eta_dot[2]", "lambda_dot[1]", "lambda_dot[2]", "z[1]"};
 
-// 51 arithmetic operations, 10 temporaries.
+// 49 arithmetic operations, 7 temporaries.
 inline void eval(const double* in, const double* par, double* out) noexcept {
   const double y = in[0];  // y
   const double yr_0 = in[1];  // yr[0]
@@ -62,23 +62,20 @@ inline void eval(const double* in, const double* par, double* out) noexcept {
 
   const double t0 = lambda_1*k_2;
   const double t1 = eta_2 - eta_1*k_1;
-  const double t2 = eta_1*k_2;
-  const double t3 = -y + t2;
+  const double t2 = y - eta_1*k_2;
+  const double t3 = -t2;
   const double t4 = y - yr_0;
-  const double t5 = -k_2*t1 - (lambda_2*theta_hat_2 + theta_hat_3*t3 - eta_2*theta_hat_4) - t4*(d_1 + c_1);
-  const double t6 = t0 + rho_hat*t5 + rho_hat*yr_1;
-  const double t7 = lambda_2*t4;
-  const double t8 = t3*t4;
-  const double t9 = eta_2*t4;
+  const double t5 = yr_1 + (-k_2*t1 - (lambda_2*theta_hat_2 + theta_hat_3*t3 - eta_2*theta_hat_4) - t4*(d_1 + c_1));
+  const double t6 = t0 + rho_hat*t5;
 
   out[0] = t6;  // u
-  out[1] = Gamma_1_2*t7 + Gamma_1_3*t8 - Gamma_1_4*t9;  // theta_hat_dot[1]
-  out[2] = Gamma_2_2*t7 + Gamma_2_3*t8 - Gamma_2_4*t9;  // theta_hat_dot[2]
-  out[3] = Gamma_3_2*t7 + Gamma_3_3*t8 - Gamma_3_4*t9;  // theta_hat_dot[3]
-  out[4] = Gamma_4_2*t7 + Gamma_4_3*t8 - Gamma_4_4*t9;  // theta_hat_dot[4]
-  out[5] = -gamma_rho*sgn_b*t4*(yr_1 + t5);  // rho_hat_dot
+  out[1] = t4*(lambda_2*Gamma_1_2 + Gamma_1_3*t3 - eta_2*Gamma_1_4);  // theta_hat_dot[1]
+  out[2] = t4*(lambda_2*Gamma_2_2 + Gamma_2_3*t3 - eta_2*Gamma_2_4);  // theta_hat_dot[2]
+  out[3] = t4*(lambda_2*Gamma_3_2 + Gamma_3_3*t3 - eta_2*Gamma_3_4);  // theta_hat_dot[3]
+  out[4] = t4*(lambda_2*Gamma_4_2 + Gamma_4_3*t3 - eta_2*Gamma_4_4);  // theta_hat_dot[4]
+  out[5] = -gamma_rho*sgn_b*t4*t5;  // rho_hat_dot
   out[6] = t1;  // eta_dot[1]
-  out[7] = y - t2;  // eta_dot[2]
+  out[7] = t2;  // eta_dot[2]
   out[8] = lambda_2 - lambda_1*k_1;  // lambda_dot[1]
   out[9] = -t0 + t6;  // lambda_dot[2]
   out[10] = t4;  // z[1]

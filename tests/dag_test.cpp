@@ -63,3 +63,23 @@ TEST_CASE("rational parsing accepts decimals, exponents and fractions", "[spec]"
   CHECK_THROWS_AS(parse_rational("x"), SpecError);
   CHECK_THROWS_AS(parse_rational(""), SpecError);
 }
+
+TEST_CASE("lowering: powers by squaring, shared sub-sums, common factors", "[printer]") {
+  const Spec spec = make_spec(1, 1, "", DesignKind::Ideal, "");
+  const Layout L(spec);
+  Dag g;
+  const Ex x{&g, g.var(0)}, y{&g, g.var(1)}, z{&g, g.var(2)}, w{&g, g.var(3)};
+  const Ex a{&g, g.var(Layout::kParamBase)}, b{&g, g.var(Layout::kParamBase + 1)};
+  const auto ops = [&](const std::vector<NodeId>& outs) { return print_body(lower(g, outs), L, ScalarStyle{}).ops; };
+  // x^5 = x2·x2·x: 3 multiplications; x^-3 one division of 1 by x·x·x.
+  CHECK(ops({x.pow(5).id()}).muls == 3);
+  const OpCount inv = ops({(y * x.pow(-3)).id()});
+  CHECK(inv.divs == 1);
+  CHECK(inv.muls == 2);
+  // x + 2y shared by two sums of three terms: 1 + 1 (x + 2y), then 1 add each.
+  CHECK(ops({(x + Rational(2) * y + z).id(), (x + Rational(2) * y + w).id()}).total() == 4);
+  // a·x·y + b·x·z = x·(a·y + b·z): 3 multiplications, 1 addition.
+  const OpCount f = ops({(a * x * y + b * x * z).id()});
+  CHECK(f.muls == 3);
+  CHECK(f.adds == 1);
+}

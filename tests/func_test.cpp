@@ -364,12 +364,12 @@ TEST_CASE("the variants print their own library calls", "[func]") {
   unit.output("g", pow(unit.constant(1) + b * b, Rational(1) / 3));
   const Emitted e = emit(unit, {});
   CHECK(e.body.temps ==
-        "  const double t0 = std::cos(x_1);\n"
-        "  const double t1 = x_2*x_2;\n"
-        "  const double t2 = std::sin(x_1);\n"
-        "  const double t3 = std::pow(t1 + 1.0, 0.3333333333333333);\n");
-  CHECK(e.body.outs ==
-        "  out[0] = (1.0/(t0 + 2.0))*t1*t2;  // f\n"
+        "  const double t0 = x_2*x_2;\n"
+        "  const double t1 = std::sin(x_1);\n"
+        "  const double t2 = std::cos(x_1);\n"
+        "  const double t3 = std::pow(t0 + 1.0, 0.3333333333333333);\n");
+  CHECK(e.body.outs ==  // the denominator is one division
+        "  out[0] = t0*t1/(t2 + 2.0);  // f\n"
         "  out[1] = t3;  // g\n");
   CHECK(e.body.ops.funcs == 3);
 }

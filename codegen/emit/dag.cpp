@@ -206,6 +206,16 @@ NodeId Dag::raw_product(NodeId a, NodeId b) {
   return intern(std::move(n));
 }
 
+NodeId Dag::raw_sum(NodeId a, NodeId b, const Rational& r) {
+  if (a >= b) throw std::logic_error("raw_sum: terms in increasing id");
+  Node n;
+  n.kind = Kind::Add;
+  n.coef = 0;
+  n.terms = {{a, 1}, {b, r}};
+  n.deps = nodes_[a].deps | nodes_[b].deps;
+  return intern(std::move(n));
+}
+
 NodeId Dag::scale(NodeId a, const Rational& c) {
   if (cln::zerop(c)) return zero_;
   if (c == 1) return a;

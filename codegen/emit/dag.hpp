@@ -66,6 +66,9 @@ class Dag {
   // a·b as a product node whose factors are a and b themselves, without
   // flattening (a or b may be products). Only for lowering, after the design.
   NodeId raw_product(NodeId a, NodeId b);
+  // a + r·b as a sum node of exactly these two terms, without flattening
+  // (a or b may be sums). Only for lowering, after the design.
+  NodeId raw_sum(NodeId a, NodeId b, const Rational& r);
 
   NodeId add(NodeId a, NodeId b) { return sum({{a, 1}, {b, 1}}); }
   NodeId sub(NodeId a, NodeId b) { return sum({{a, 1}, {b, -1}}); }

@@ -17,23 +17,50 @@ struct Program {
   std::vector<NodeId> temps;                      // materialised nodes, topological
   std::unordered_map<NodeId, std::size_t> temp_of;
   std::vector<std::uint32_t> used_vars;           // sorted variable indices
-  // Products rewritten by the sub-product pass: factor list to print instead
-  // of the node's own (coefficient unchanged).
+  // Products and sums rewritten by the passes below: the factor (term) list
+  // to print instead of the node's own (coefficient and constant unchanged).
+  // A factor's exponent is then ±1 (a repeated base is listed twice).
   std::unordered_map<NodeId, std::vector<std::pair<NodeId, int>>> factors_override;
+  std::unordered_map<NodeId, std::vector<std::pair<NodeId, Rational>>> terms_override;
+  // Products whose coefficient's magnitude became one of their factors: ±1.
+  std::unordered_map<NodeId, Rational> coef_override;
 
   const std::vector<std::pair<NodeId, int>>& factors(NodeId id) const {
     const auto it = factors_override.find(id);
     return it != factors_override.end() ? it->second : dag->node(id).factors;
   }
+  const Rational& coef(NodeId id) const {
+    const auto it = coef_override.find(id);
+    return it != coef_override.end() ? it->second : dag->node(id).coef;
+  }
+  const std::vector<std::pair<NodeId, Rational>>& terms(NodeId id) const {
+    const auto it = terms_override.find(id);
+    return it != terms_override.end() ? it->second : dag->node(id).terms;
+  }
 };
 
-// 1. Common sub-products: a pair of factors that occurs in two or more
-//    products becomes one product node (x·y·z and x·y·w share x·y), greedily,
-//    most frequent pair first, until no pair repeats.
-// 2. A non-leaf node becomes a temporary when it is referenced twice or more
-//    (counting outputs) or raised to a power ≥ 2, and every function call
-//    (Func node) does; others are inlined.
-// New product nodes are added to `dag` (never flattened, see raw_product).
+// 0. Common factors out of sums: a base that occurs in two or more of a
+//    sum's products (used by that sum alone) is pulled out, a·x·y + b·x·z
+//    + c·x = x·(a·y + b·z + c), greedily, the most frequent base first; the
+//    inner sum is treated the same way. Products of sums stay factored (the
+//    DAG never expands them).
+// 1. Powers by repeated squaring: b^k (k ≥ 4) is b^(k/2)·b^(k/2), times b
+//    when k is odd, so x^5 = x2·x2·x with x2 = x·x (3 multiplications, not
+//    4); b^-k is one division by b^k. The whole denominator of a product is
+//    one division.
+// 2. Common sub-products: a pair of numerator factors that occurs in two or
+//    more products becomes one product node (x·y·z and x·y·w share x·y),
+//    greedily, most frequent pair first, until no pair repeats. A
+//    coefficient is a factor too (2·x·y and 2·x·z share 2·x).
+// 3. Common sub-sums, the same for sums: a pair of terms a·u + b·v that
+//    occurs (up to a common factor: 2u + 4v and −u − 2v) in two or more sums
+//    becomes one sum node u + (b/a)·v.
+// 4. A non-leaf node becomes a temporary when it is referenced twice or more
+//    (counting outputs), and every function call (Func node) does; others
+//    are inlined.
+// New product and sum nodes are added to `dag` (never flattened, see
+// raw_product and raw_sum). Every choice depends on node ids only: the same
+// DAG gives the same program.
 Program lower(Dag& dag, const std::vector<NodeId>& outputs);
 
 }  // namespace tfgen

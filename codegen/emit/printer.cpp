@@ -57,7 +57,7 @@ class Printer {
         return local_name(L_.name(n.var));
       case Kind::Add: {
         std::string out;
-        for (const auto& [child, a] : n.terms) {
+        for (const auto& [child, a] : p_.terms(id)) {
           const bool neg = cln::minusp(a);
           const Rational mag = neg ? Rational(-a) : a;
           // A large sum kept as one term of this sum needs parentheses.
@@ -100,8 +100,9 @@ class Printer {
             ++ops_.pows;
           }
         }
-        const bool neg = cln::minusp(n.coef);
-        const Rational mag = neg ? Rational(-n.coef) : n.coef;
+        const Rational& coef = p_.coef(id);
+        const bool neg = cln::minusp(coef);
+        const Rational mag = neg ? Rational(-coef) : coef;
         if (mag != 1 || num.empty()) {
           num = num.empty() ? literal(mag, s_) : literal(mag, s_) + "*" + num;
           ++num_count;
