@@ -31,3 +31,8 @@ add_executable(embedded_limits embedded_limits.cpp)
 target_include_directories(embedded_limits PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(embedded_limits PRIVATE bench_emb_d bench_emb_f tfgen_runtime)
 target_compile_options(embedded_limits PRIVATE -O2 -Wall -Wextra)
+
+# The tuning-functions design's DAG as text, for the SymPy-CSE peer
+# (bench/tf.sh, bench/tf_peer.py).
+add_executable(tf_export tf_export.cpp)
+target_link_libraries(tf_export PRIVATE tfgen_tf)

@@ -11,7 +11,11 @@
 #   ops:        the manifest's stats.ops.total; the peer's CSE'd assignments
 #               counted by the same rules (strict_peer.py count_ops);
 #   eval:       ns per call of both codes in one driver (bench/strict_eval.cpp,
-#               g++ -O2 for both, same seeded points, minimum of 15 rounds).
+#               g++ -O2 for both, same seeded points, minimum of 15 rounds),
+#               and valgrind --tool=callgrind instructions per call of each
+#               (independent of the load of a shared machine).
+# PEER_CACHE=DIR keeps the peer's C and JSON of each problem in DIR and uses
+# them when they are there (the peer takes minutes from n = 6 on).
 # Usage: bench/strict.sh [build dir]   (prints Markdown)
 set -euo pipefail
 build=${1:-build}
@@ -30,6 +34,11 @@ best3() {  # CMD...: the shortest wall time of 3 runs, in s
   done
   echo "$best"
 }
+instr() {  # DRIVER ctl|peer: instructions per call under callgrind
+  local out=$1.$2.cg
+  valgrind --tool=callgrind --toggle-collect="run_$2" --callgrind-out-file="$out" "$1" "$2" >/dev/null 2>&1
+  $py -c "import sys; l=[x for x in open(sys.argv[1]) if x.startswith(('summary:', 'totals:'))]; print(int(l[-1].split()[1]) / 256)" "$out"
+}
 field() { $py -c "import json, sys; print(json.loads(sys.argv[1])$2)" "$1"; }
 
 capped=""
@@ -43,8 +52,13 @@ row() {  # NAME FAMILY GEN_ARGS...
   local n p; n=$($py -c "import json, sys; print(json.load(open(sys.argv[1]))['n'])" "$man")
   p=$($py -c "import json, sys; print(json.load(open(sys.argv[1]))['p'])" "$man")
   local peer="" peer_h=$dir/peer.h
-  if [[ -z $capped || $family != chain ]]; then
-    if peer=$(timeout "$cap" $py "$here/strict_peer.py" "$file" --c "$peer_h"); then :; else
+  local cache=${PEER_CACHE:-}
+  if [[ -n $cache && -f $cache/peer_$name.h && -f $cache/peer_$name.out ]]; then
+    cp "$cache/peer_$name.h" "$peer_h"; peer=$(cat "$cache/peer_$name.out")
+  elif [[ -z $capped || $family != chain ]]; then
+    if peer=$(timeout "$cap" $py "$here/strict_peer.py" "$file" --c "$peer_h"); then
+      [[ -n $cache ]] && { cp "$peer_h" "$cache/peer_$name.h"; echo "$peer" >"$cache/peer_$name.out"; }
+    else
       peer=""; rm -f "$peer_h"; [[ $family == chain ]] && capped=$n
     fi
   fi
@@ -54,10 +68,11 @@ row() {  # NAME FAMILY GEN_ARGS...
   g++ -O2 -std=c++17 -I "$dir" -DCTL_HEADER="\"$name.hpp\"" -DCTL_NS="$name" -DPEER_HEADER="\"peer.h\"" \
     "$here/strict_eval.cpp" -o "$dir/eval"
   local ev; ev=$("$dir/eval")
-  $py - "$name" "$n" "$p" "$gen" "$ops" "$ev" "$peer" "$cap" "$capped" <<'EOF'
+  local ic ip; ic=$(instr "$dir/eval" ctl); ip=$(instr "$dir/eval" peer)
+  $py - "$name" "$n" "$p" "$gen" "$ops" "$ev" "$peer" "$cap" "$capped" "$ic" "$ip" <<'EOF'
 import json, sys
-name, n, p, gen, ops, ev, peer, cap, capped = sys.argv[1:]
-gen, ev = float(gen), json.loads(ev)
+name, n, p, gen, ops, ev, peer, cap, capped, ic, ip = sys.argv[1:]
+gen, ev, ic, ip = float(gen), json.loads(ev), float(ic), float(ip)
 ratio = lambda r: f"{r:.1f}x" if r < 10 else f"{r:.0f}x"
 cell = lambda s: f"{s:.3f} s" if s < 10 else f"{s:.1f} s"
 if peer:
@@ -65,15 +80,15 @@ if peer:
     ptime = pr["derive_s"] + pr["print_s"]
     print(f"| {name} | {n} | {p} | {cell(gen)} | {cell(ptime)} ({cell(pr['derive_s'])} + {cell(pr['print_s'])}) "
           f"| {ratio(ptime / gen)} | {ops} | {pr['ops']} | {ev['tfgen_ns']:.1f} | {ev['peer_ns']:.1f} "
-          f"| {ev['peer_ns'] / ev['tfgen_ns']:.2f} | {ev['max_rel_diff']:.1e} |")
+          f"| {ev['peer_ns'] / ev['tfgen_ns']:.2f} | {ic:.0f} | {ip:.0f} | {ip / ic:.2f} | {ev['max_rel_diff']:.1e} |")
 else:
     why = f"> {cap} s" + ("" if capped == n else f" (n = {capped} hit the cap; not run)")
     print(f"| {name} | {n} | {p} | {cell(gen)} | {why} | > {ratio(float(cap) / gen)} | {ops} | - "
-          f"| {ev['tfgen_ns']:.1f} | - | - | - |")
+          f"| {ev['tfgen_ns']:.1f} | - | - | {ic:.0f} | - | - | - |")
 EOF
 }
 
-echo "| problem | n | p | tfgen generation (best of 3) | peer derive + print (one run) | generation ratio | ops tfgen | ops peer | eval tfgen (ns) | eval peer (ns) | eval peer / tfgen | max rel. diff |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
-for n in 2 3 4 5 6 7 8; do row "chain_n$n" chain chain "$n"; done
+echo "| problem | n | p | tfgen generation (best of 3) | peer derive + print (one run) | generation ratio | ops tfgen | ops peer | eval tfgen (ns) | eval peer (ns) | eval peer / tfgen | instr. tfgen | instr. peer | instr. peer / tfgen | max rel. diff |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+for n in ${STRICT_SIZES:-2 3 4 5 6 7 8}; do row "chain_n$n" chain chain "$n"; done
 row p3_n5 p3 p3

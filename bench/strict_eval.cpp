@@ -6,6 +6,9 @@
 // Build: g++ -O2 -std=c++17 -DCTL_HEADER='"NAME.hpp"' -DCTL_NS=NAME
 //        -DPEER_HEADER='"peer.h"' strict_eval.cpp
 // Prints one JSON line {"tfgen_ns", "peer_ns", "max_rel_diff"}.
+// strict_eval ctl|peer: one sweep of the points through run_ctl / run_peer
+// only, for `valgrind --tool=callgrind --toggle-collect=run_ctl` (the
+// instructions per call are the count / 256; they do not depend on the load).
 #include CTL_HEADER
 #include PEER_HEADER
 
@@ -14,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace {
@@ -60,12 +64,35 @@ double time_eval(Eval f, const Points& pts, int passes, double& sink) {
   return dt.count() / (double(passes) * kPoints);
 }
 
+volatile double g_sink;  // a side effect: the compiler may not merge repeated sweeps
+
+double sweep(Eval f, const Points& pts) {
+  double out[CTL_NS::N_OUT], sink = 0.0;
+  for (int k = 0; k < kPoints; ++k) {
+    f(&pts.in[k * CTL_NS::N_IN], &pts.par[k * CTL_NS::N_PAR], out);
+    sink += out[0];
+  }
+  g_sink = sink;
+  return sink;
+}
+
 }  // namespace
 
-int main() {
+extern "C" __attribute__((noinline)) double run_ctl(const Points& pts) {
+  return sweep([](const double* i, const double* q, double* o) { CTL_NS::eval(i, q, o); }, pts);
+}
+extern "C" __attribute__((noinline)) double run_peer(const Points& pts) {
+  return sweep([](const double* i, const double* q, double* o) { peer_eval(i, q, o); }, pts);
+}
+
+int main(int argc, char** argv) {
   // N_IN = n + (n + 1) + p, N_OUT = 1 + p + n (spec section 5)
   constexpr int n = CTL_NS::N_IN - CTL_NS::N_OUT, p = CTL_NS::N_OUT - 1 - n;
   const Points pts = make_points(n, p);
+  if (argc > 1) {  // one sweep, for callgrind
+    std::printf("%g\n", std::string(argv[1]) == "ctl" ? run_ctl(pts) : run_peer(pts));
+    return 0;
+  }
   const Eval ctl = [](const double* i, const double* q, double* o) { CTL_NS::eval(i, q, o); };
   const Eval peer = [](const double* i, const double* q, double* o) { peer_eval(i, q, o); };
   double worst = 0.0;
