@@ -83,3 +83,22 @@ TEST_CASE("lowering: powers by squaring, shared sub-sums, common factors", "[pri
   CHECK(f.muls == 3);
   CHECK(f.adds == 1);
 }
+
+TEST_CASE("lowering: a pair made by sharing is counted and shared again", "[printer]") {
+  const Spec spec = make_spec(1, 1, "", DesignKind::Ideal, "");
+  const Layout L(spec);
+  Dag g;
+  const Ex x{&g, g.var(0)}, y{&g, g.var(1)}, z{&g, g.var(2)}, w{&g, g.var(3)};
+  const Ex a{&g, g.var(Layout::kParamBase)}, b{&g, g.var(Layout::kParamBase + 1)};
+  const auto ops = [&](const std::vector<NodeId>& outs) { return print_body(lower(g, outs), L, ScalarStyle{}).ops; };
+  // x·y in three products, then (x·y)·z in two: x·y, (x·y)·z, ·a, ·b, (x·y)·w.
+  CHECK(ops({(x * y * z * a).id(), (x * y * z * b).id(), (x * y * w).id()}).muls == 5);
+  // The same for sums: x + 2y, then (x + 2y) + z, + a, + b, (x + 2y) + w.
+  const Ex t = x + Rational(2) * y;
+  CHECK(ops({(t + z + a).id(), (t + z + b).id(), (t + w).id()}).adds == 5);
+  // The same DAG gives the same program twice.
+  const std::vector<NodeId> outs{(x * y * z * a + t * w).id(), (x * y * z * b + t * z).id()};
+  const PrintedBody first = print_body(lower(g, outs), L, ScalarStyle{});
+  const PrintedBody second = print_body(lower(g, outs), L, ScalarStyle{});
+  CHECK(first.temps + first.outs == second.temps + second.outs);
+}

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <optional>
+#include <queue>
 #include <tuple>
 #include <unordered_set>
 
@@ -154,48 +155,145 @@ ProductKeys product_keys(Dag& dag, Program& p, const std::unordered_set<NodeId>&
   return k;
 }
 
+// Pair counts kept up to date while pairs are replaced (Re-Pair style): each
+// pair is counted once, a replacement adjusts the counts of the pairs it
+// breaks and makes, and the most frequent pair (ties: the least key) comes
+// first from a heap whose outdated entries are skipped. The cost is linear
+// in the pairs made, not in the rounds times all pairs.
+template <class Key, class Hash, class Less>
+class PairCounts {
+ public:
+  void add(const Key& k, NodeId holder) {
+    Entry& e = map_[k];
+    ++e.count;
+    e.holders.push_back(holder);
+    if (e.count >= 2) heap_.push({e.count, k});
+  }
+  void remove(const Key& k) { --map_.at(k).count; }
+  // The most frequent pair held twice or more and the nodes that held it at
+  // some time (to be checked; unsorted, maybe repeated), or none.
+  std::optional<std::pair<Key, std::vector<NodeId>*>> pop() {
+    while (!heap_.empty()) {
+      const Item top = heap_.top();
+      heap_.pop();
+      Entry& e = map_.at(top.key);
+      if (e.count == top.count) return std::pair<Key, std::vector<NodeId>*>{top.key, &e.holders};
+    }
+    return std::nullopt;
+  }
+
+ private:
+  struct Entry {
+    int count = 0;
+    std::vector<NodeId> holders;
+  };
+  struct Item {
+    int count;
+    Key key;
+  };
+  struct Before {  // heap order: the top has the greatest count, then the least key
+    bool operator()(const Item& x, const Item& y) const {
+      return x.count != y.count ? x.count < y.count : Less{}(y.key, x.key);
+    }
+  };
+  std::unordered_map<Key, Entry, Hash> map_;  // node-based: holders stay put
+  std::priority_queue<Item, std::vector<Item>, Before> heap_;
+};
+
+using KeyPair = std::pair<NodeId, NodeId>;
+struct KeyPairHash {
+  std::size_t operator()(const KeyPair& k) const { return std::hash<std::uint64_t>{}((std::uint64_t(k.first) << 32) | k.second); }
+};
+
+// The elements that may be in a repeated pair: those of two or more nodes
+// (or twice in one) at the start, and the joined nodes. An element of a
+// single node (most terms of a large sum) is in no pair that repeats, so its
+// pairs are not counted.
+class Active {
+ public:
+  template <class Lists, class ElementOf>
+  Active(const Lists& lists, ElementOf element_of) {
+    std::unordered_map<NodeId, int> occurrences;
+    for (const auto& [id, list] : lists)
+      for (const auto& x : list)
+        if (++occurrences[element_of(x)] == 1) only_in_[element_of(x)] = id;
+    for (const auto& [x, c] : occurrences)
+      if (c >= 2) active_.insert(x), only_in_.erase(x);
+  }
+  bool operator()(NodeId x) const { return active_.count(x) > 0; }
+  // Marks x active; the node that held it alone (whose pairs with x are then
+  // to be counted), if any.
+  std::optional<NodeId> activate(NodeId x) {
+    if (!active_.insert(x).second) return std::nullopt;
+    const auto it = only_in_.find(x);
+    return it == only_in_.end() ? std::nullopt : std::optional<NodeId>(it->second);
+  }
+
+ private:
+  std::unordered_set<NodeId> active_;
+  std::unordered_map<NodeId, NodeId> only_in_;
+};
+
+using KeyCounts = PairCounts<KeyPair, KeyPairHash, std::less<KeyPair>>;
+
+KeyPair ordered(NodeId x, NodeId y) { return x <= y ? KeyPair{x, y} : KeyPair{y, x}; }
+
+// The pairs of x (at one of its places) with the other active keys of `k`,
+// added to or removed from `counts`.
+void count_key(const std::vector<NodeId>& k, NodeId x, NodeId id, const Active& active, KeyCounts& counts, bool add) {
+  if (!active(x)) return;
+  bool self = false;  // x's own place, skipped once
+  for (NodeId y : k) {
+    if (y == x && !self) {
+      self = true;
+      continue;
+    }
+    if (active(y)) add ? counts.add(ordered(x, y), id) : counts.remove(ordered(x, y));
+  }
+}
+
+// In the sorted `k`, one occurrence of a and one of b replaced by `joined`,
+// the counts of the pairs of `id` updated.
+void replace_pair(std::vector<NodeId>& k, NodeId id, NodeId a, NodeId b, NodeId joined, const Active& active,
+                  KeyCounts& counts) {
+  count_key(k, a, id, active, counts, false);
+  k.erase(std::lower_bound(k.begin(), k.end(), a));
+  count_key(k, b, id, active, counts, false);
+  k.erase(std::lower_bound(k.begin(), k.end(), b));
+  k.insert(std::lower_bound(k.begin(), k.end(), joined), joined);
+  count_key(k, joined, id, active, counts, true);
+}
+
 // Rewrites `keys` (node → sorted keys) so that no pair of keys occurs in two
 // nodes: the most frequent pair first becomes one node `make(a, b)`, which
 // replaces the pair in every node holding it.
 template <class Make>
 void share_pairs(std::map<NodeId, std::vector<NodeId>>& keys, Make make) {
-  for (bool changed = true; changed;) {
-    changed = false;
-    std::map<std::pair<NodeId, NodeId>, int> count;
-    for (const auto& [id, k] : keys)
-      for (std::size_t i = 0; i < k.size(); ++i)
-        for (std::size_t j = i + 1; j < k.size(); ++j) ++count[{k[i], k[j]}];
-    std::vector<std::pair<int, std::pair<NodeId, NodeId>>> pairs;
-    for (const auto& [pr, c] : count)
-      if (c >= 2) pairs.push_back({-c, pr});
-    std::sort(pairs.begin(), pairs.end());
-    std::map<NodeId, std::vector<NodeId>> holders;  // key → nodes holding it
-    for (const auto& [id, k] : keys)
-      for (NodeId x : k) holders[x].push_back(id);
-    for (const auto& [negc, pr] : pairs) {
-      const auto& ha = holders[pr.first];
-      const auto& hb = holders[pr.second];
-      std::vector<NodeId> both;
-      std::set_intersection(ha.begin(), ha.end(), hb.begin(), hb.end(), std::back_inserter(both));
-      if (both.size() < 2) continue;
-      const NodeId joined = make(pr.first, pr.second);
-      // The pair may already be a node of its own: it keeps its own keys.
-      both.erase(std::remove(both.begin(), both.end(), joined), both.end());
-      if (both.empty()) continue;
-      for (NodeId id : both) {
-        auto& k = keys[id];
-        k.erase(std::find(k.begin(), k.end(), pr.first));
-        k.erase(std::find(k.begin(), k.end(), pr.second));
-        k.insert(std::lower_bound(k.begin(), k.end(), joined), joined);
-        for (NodeId x : {pr.first, pr.second}) {
-          auto& h = holders[x];
-          h.erase(std::lower_bound(h.begin(), h.end(), id));
-        }
-        auto& hj = holders[joined];
-        hj.insert(std::lower_bound(hj.begin(), hj.end(), id), id);
-      }
-      changed = true;
+  Active active(keys, [](NodeId x) { return x; });
+  KeyCounts counts;
+  for (const auto& [id, k] : keys)
+    for (std::size_t i = 0; i < k.size(); ++i)
+      for (std::size_t j = i + 1; j < k.size(); ++j)
+        if (active(k[i]) && active(k[j])) counts.add({k[i], k[j]}, id);
+  while (const auto top = counts.pop()) {
+    const auto [a, b] = top->first;
+    std::vector<NodeId>& held = *top->second;
+    std::sort(held.begin(), held.end());
+    held.erase(std::unique(held.begin(), held.end()), held.end());
+    std::vector<NodeId> both;
+    for (NodeId id : held) {
+      const auto& k = keys.at(id);
+      const auto [lo, hi] = std::equal_range(k.begin(), k.end(), a);
+      if (hi - lo >= (a == b ? 2 : 1) && std::binary_search(k.begin(), k.end(), b)) both.push_back(id);
     }
+    held = both;
+    if (both.size() < 2) continue;
+    const NodeId joined = make(a, b);
+    if (const auto alone = active.activate(joined)) count_key(keys.at(*alone), joined, *alone, active, counts, true);
+    // The pair may already be a node of its own: it keeps its own keys.
+    both.erase(std::remove(both.begin(), both.end(), joined), both.end());
+    for (NodeId id : both) replace_pair(keys.at(id), id, a, b, joined, active, counts);
+    held.assign(held.size() > both.size() ? 1 : 0, joined);
   }
 }
 
@@ -235,76 +333,108 @@ void lower_products(Dag& dag, const std::vector<NodeId>& nodes, Program& p) {
   }
 }
 
-// Sums of more terms than this are left out of pass 3 (its pairs grow as the
-// square of the terms; at n = rho = 5 the unbounded pass took most of the
-// generation time).
+// A pair of terms a·u + b·v (u < v) of a sum, keyed by (u, v, b/a).
+using TermPair = std::tuple<NodeId, NodeId, Rational>;
+struct TermPairHash {
+  std::size_t operator()(const TermPair& k) const {
+    return KeyPairHash{}({std::get<0>(k), std::get<1>(k)}) ^ (std::size_t(cln::equal_hashcode(std::get<2>(k))) * 0x9e3779b97f4a7c15ULL);
+  }
+};
+struct TermPairLess {
+  bool operator()(const TermPair& x, const TermPair& y) const {
+    if (std::get<0>(x) != std::get<0>(y)) return std::get<0>(x) < std::get<0>(y);
+    if (std::get<1>(x) != std::get<1>(y)) return std::get<1>(x) < std::get<1>(y);
+    return cln::compare(std::get<2>(x), std::get<2>(y)) < 0;
+  }
+};
+using TermPairCounts = PairCounts<TermPair, TermPairHash, TermPairLess>;
+
+// The key of the terms x, y of a sum (x.first < y.first), none when a
+// coefficient is zero (a merged 0·x term, see replace_terms).
+std::optional<TermPair> term_pair(const std::pair<NodeId, Rational>& x, const std::pair<NodeId, Rational>& y) {
+  if (cln::zerop(x.second) || cln::zerop(y.second)) return std::nullopt;
+  return x.first < y.first ? TermPair{x.first, y.first, y.second / x.second}
+                           : TermPair{y.first, x.first, x.second / y.second};
+}
+
+// Every pair of `t` that holds the term at `at`, both terms active, added
+// to or removed from `counts`.
+void count_with(const Terms& t, std::size_t at, NodeId id, const Active& active, TermPairCounts& counts, bool add) {
+  if (!active(t[at].first)) return;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (i != at && active(t[i].first))
+      if (const auto k = term_pair(t[at], t[i])) add ? counts.add(*k, id) : counts.remove(*k);
+}
+
+const Rational* coef_of(const Terms& t, NodeId u) {
+  const auto it = std::lower_bound(t.begin(), t.end(), u, [](const auto& x, NodeId v) { return x.first < v; });
+  return it != t.end() && it->first == u ? &it->second : nullptr;
+}
+
+std::size_t index_of(const Terms& t, NodeId u) {
+  return std::lower_bound(t.begin(), t.end(), u, [](const auto& x, NodeId v) { return x.first < v; }) - t.begin();
+}
+
+// In the sum `id` of terms `t`, a·u + b·v replaced by a·joined, the pair
+// counts updated.
+void replace_terms(Terms& t, NodeId id, NodeId u, NodeId v, NodeId joined, const Active& active,
+                   TermPairCounts& counts) {
+  const Rational a = *coef_of(t, u);
+  count_with(t, index_of(t, u), id, active, counts, false);
+  t.erase(t.begin() + index_of(t, u));
+  count_with(t, index_of(t, v), id, active, counts, false);
+  t.erase(t.begin() + index_of(t, v));
+  std::size_t at = index_of(t, joined);
+  if (at != t.size() && t[at].first == joined) {  // rare: zero stays a 0·x term
+    count_with(t, at, id, active, counts, false);
+    t[at].second = t[at].second + a;
+  } else {
+    t.insert(t.begin() + at, {joined, a});
+  }
+  count_with(t, at, id, active, counts, true);
+}
+
+// Sums of more terms than this are left out of pass 3 (a sum of k terms
+// holds k(k−1)/2 pairs).
 constexpr std::size_t kMaxPairTerms = 24;
 
-// Pass 3 of lower.hpp on every sum in `nodes`. A term a·u of a sum is keyed
-// by u; the pair (u, v) of a·u + b·v is shared when b/a agrees, so each sum's
-// keys are grouped by ratio first: keys (u, v) of two sums match only when
-// both hold them with the same b/a.
+// Pass 3 of lower.hpp on every sum in `nodes`: a term a·u of a sum is keyed
+// by u, and the pair (u, v) of a·u + b·v is shared by the sums that hold it
+// with the same b/a.
 void lower_sums(Dag& dag, const std::vector<NodeId>& nodes, Program& p) {
-  // The pair sharing of products works on plain keys; a sum's term a·u is
-  // key u, and a pair is joined only where its ratio agrees (checked here).
   std::map<NodeId, Terms> terms;
   for (NodeId id : nodes)
     if (dag.node(id).kind == Kind::Add && p.terms(id).size() >= 2 && p.terms(id).size() <= kMaxPairTerms)
       terms.emplace(id, p.terms(id));
-  const auto coef = [](const Terms& t, NodeId u) -> const Rational* {
-    const auto it = std::lower_bound(t.begin(), t.end(), u, [](const auto& x, NodeId v) { return x.first < v; });
-    return it != t.end() && it->first == u ? &it->second : nullptr;
-  };
-  for (bool changed = true; changed;) {
-    changed = false;
-    // (u, v, b/a) → number of sums holding a·u + b·v.
-    using Key = std::tuple<NodeId, NodeId, Rational>;
-    const auto less = [](const Key& x, const Key& y) {
-      if (std::get<0>(x) != std::get<0>(y)) return std::get<0>(x) < std::get<0>(y);
-      if (std::get<1>(x) != std::get<1>(y)) return std::get<1>(x) < std::get<1>(y);
-      return cln::compare(std::get<2>(x), std::get<2>(y)) < 0;
-    };
-    std::map<Key, int, decltype(less)> count(less);
-    for (const auto& [id, t] : terms)
-      for (std::size_t i = 0; i < t.size(); ++i)
-        for (std::size_t j = i + 1; j < t.size(); ++j) ++count[Key{t[i].first, t[j].first, t[j].second / t[i].second}];
-    std::vector<std::pair<int, Key>> pairs;
-    for (const auto& [k, c] : count)
-      if (c >= 2) pairs.push_back({-c, k});
-    std::stable_sort(pairs.begin(), pairs.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-    std::map<NodeId, std::vector<NodeId>> holders;  // term → sums holding it
-    for (const auto& [id, t] : terms)
-      for (const auto& [u, a] : t) holders[u].push_back(id);
-    for (const auto& [negc, key] : pairs) {
-      const auto& [u, v, r] = key;
-      std::vector<NodeId> both;
-      for (NodeId id : holders[u]) {
-        const Terms& t = terms[id];
-        const Rational* a = coef(t, u);
-        const Rational* b = coef(t, v);
-        if (a && b && *b / *a == r) both.push_back(id);
-      }
-      if (both.size() < 2) continue;
-      const NodeId joined = dag.raw_sum(u, v, r);
-      both.erase(std::remove(both.begin(), both.end(), joined), both.end());
-      if (both.empty()) continue;
-      for (NodeId id : both) {
-        Terms& t = terms[id];
-        const Rational a = *coef(t, u);
-        t.erase(std::find_if(t.begin(), t.end(), [&](const auto& x) { return x.first == u; }));
-        t.erase(std::find_if(t.begin(), t.end(), [&](const auto& x) { return x.first == v; }));
-        const auto at = std::lower_bound(t.begin(), t.end(), joined, [](const auto& x, NodeId w) { return x.first < w; });
-        if (at != t.end() && at->first == joined) at->second = at->second + a;  // rare: zero stays a 0·x term
-        else t.insert(at, {joined, a});
-        for (NodeId x : {u, v}) {
-          auto& h = holders[x];
-          h.erase(std::lower_bound(h.begin(), h.end(), id));
-        }
-        auto& hj = holders[joined];
-        hj.insert(std::lower_bound(hj.begin(), hj.end(), id), id);
-      }
-      changed = true;
+  Active active(terms, [](const auto& term) { return term.first; });
+  TermPairCounts counts;
+  for (const auto& [id, t] : terms)
+    for (std::size_t i = 0; i < t.size(); ++i)
+      for (std::size_t j = i + 1; j < t.size(); ++j)
+        if (active(t[i].first) && active(t[j].first))
+          if (const auto k = term_pair(t[i], t[j])) counts.add(*k, id);
+  while (const auto top = counts.pop()) {
+    const auto& [u, v, r] = top->first;
+    std::vector<NodeId>& held = *top->second;
+    std::sort(held.begin(), held.end());
+    held.erase(std::unique(held.begin(), held.end()), held.end());
+    std::vector<NodeId> both;
+    for (NodeId id : held) {
+      const Terms& t = terms.at(id);
+      const Rational* a = coef_of(t, u);
+      const Rational* b = coef_of(t, v);
+      if (a && b && !cln::zerop(*a) && *b / *a == r) both.push_back(id);
     }
+    held = both;
+    if (both.size() < 2) continue;
+    const NodeId joined = dag.raw_sum(u, v, r);
+    if (const auto alone = active.activate(joined)) {
+      const Terms& t = terms.at(*alone);
+      count_with(t, index_of(t, joined), *alone, active, counts, true);
+    }
+    both.erase(std::remove(both.begin(), both.end(), joined), both.end());
+    for (NodeId id : both) replace_terms(terms.at(id), id, u, v, joined, active, counts);
+    held.assign(held.size() > both.size() ? 1 : 0, joined);
   }
   for (auto& [id, t] : terms) {
     t.erase(std::remove_if(t.begin(), t.end(), [](const auto& x) { return cln::zerop(x.second); }), t.end());
