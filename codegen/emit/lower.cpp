@@ -395,7 +395,8 @@ void replace_terms(Terms& t, NodeId id, NodeId u, NodeId v, NodeId joined, const
 }
 
 // Sums of more terms than this are left out of pass 3 (a sum of k terms
-// holds k(k−1)/2 pairs).
+// holds k(k−1)/2 pairs). Measured (docs/benchmarks.md): without the bound
+// n = ρ = 6 has 10 % fewer operations but takes 2.5× main's generation time.
 constexpr std::size_t kMaxPairTerms = 24;
 
 // Pass 3 of lower.hpp on every sum in `nodes`: a term a·u of a sum is keyed

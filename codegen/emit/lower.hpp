@@ -54,7 +54,9 @@ struct Program {
 //    coefficient is a factor too (2·x·y and 2·x·z share 2·x).
 // 3. Common sub-sums, the same for sums: a pair of terms a·u + b·v that
 //    occurs (up to a common factor: 2u + 4v and −u − 2v) in two or more sums
-//    becomes one sum node u + (b/a)·v.
+//    becomes one sum node u + (b/a)·v; sums of at most 24 terms.
+//    Passes 2 and 3 count each pair once and update the counts as pairs are
+//    replaced (Re-Pair style), so their cost follows the pairs they make.
 // 4. A non-leaf node becomes a temporary when it is referenced twice or more
 //    (counting outputs), and every function call (Func node) does; others
 //    are inlined.
