@@ -117,7 +117,7 @@ PY
 verdict 2 "^tfgen: error: --certificate: '.*nob.json': b: missing$" sos --certificate "$tmp/nob.json"
 printf '{' >"$tmp/broken.json"
 verdict 2 "^tfgen: error: --certificate: '.*broken.json' is not valid JSON$" sos --certificate "$tmp/broken.json"
-verdict 2 "^tfgen: error: --certificate is empty (give a certificate file)" sos --certificate ""
+verdict 2 "^tfgen: error: --certificate is empty \(give a certificate file\)" sos --certificate ""
 
 # --- numerical only: not established (exit 3), the files written and the manifest marked numerical.
 # sos no longer ends there from a problem file: synthesize() returns only a controller whose Gram
@@ -166,7 +166,7 @@ G = sp.expand(b * sum(sp.diff(F[i], X[i]) for i in range(2)) - 4 * sum(sp.diff(b
 assert sp.expand(G.subs(x1, 0) - x2**2 * (129 * x2**2 - 2) / 100) == 0
 assert G.subs({x1: 0, x2: sp.Rational(1, 10)}) == sp.Rational(-71, 1000000)
 PY
-verdict 2 "^tfgen: error: --check is empty (give the controller" sos "$ex/ex6_4.json" --check "" --out "$tmp/empty"
+verdict 2 "^tfgen: error: --check is empty \(give the controller" sos "$ex/ex6_4.json" --check "" --out "$tmp/empty"
 [ ! -e "$tmp/empty" ] && ok "--check '': nothing written" || bad "--check '' wrote $tmp/empty"
 
 # --- analyze: certified 0; not established 3 (P >= 0 not certified, or integrability fails); a not positive: 2 ---
