@@ -360,7 +360,13 @@ TEST_CASE("the variants print their own library calls", "[func]") {
   }
   Unit unit;
   const Ex a = unit.input("x[1]"), b = unit.input("x[2]");
-  unit.output("f", sin(a) * b.pow(2) * (unit.constant(2) + cos(a)).pow(-1));
+  // Nodes made one statement at a time: the order of evaluation of an expression's operands is
+  // unspecified (g++ and clang++ differ), and the temporaries follow the order nodes were made.
+  const Ex b2 = b.pow(2);
+  const Ex sa = sin(a);
+  const Ex ca = cos(a);
+  const Ex den = (unit.constant(2) + ca).pow(-1);
+  unit.output("f", sa * b2 * den);
   unit.output("g", pow(unit.constant(1) + b * b, Rational(1) / 3));
   const Emitted e = emit(unit, {});
   CHECK(e.body.temps ==
