@@ -7,6 +7,7 @@
 # records of TFGEN_GROUND_MOTIONS, tests/fuzz/seeds) and its regressions.
 #   TFGEN_FUZZ_SECONDS  seconds per target (default 60)
 #   TFGEN_FUZZ_TIMEOUT  seconds one input may take (default 10)
+#   TFGEN_FUZZ_SEED     libFuzzer's seed (default 1: a CI run explores the same inputs first)
 #   TFGEN_FUZZ_TARGETS  the targets (default all five)
 #   TFGEN_GROUND_MOTIONS the PEER .AT2 records (default ../shared/data/ground-motions)
 #   TFGEN_ASAN_BUILD    the sanitizer build (default build-asan)
@@ -16,6 +17,7 @@ src=$PWD
 build=${TFGEN_ASAN_BUILD:-build-asan}
 secs=${TFGEN_FUZZ_SECONDS:-60}
 timeout=${TFGEN_FUZZ_TIMEOUT:-10}
+seed=${TFGEN_FUZZ_SEED:-1}
 targets=${TFGEN_FUZZ_TARGETS:-convex_problem strict_problem certificate at2 shard}
 motions=${TFGEN_GROUND_MOTIONS:-$src/../shared/data/ground-motions}
 launcher=()
@@ -43,7 +45,7 @@ for t in $targets; do
   seeds "$t" | while read -r f; do cp "$f" "$work/corpus/"; done
   start=$(date +%s)
   rc=0
-  "$build/tests/fuzz/fuzz_$t" -max_total_time="$secs" -timeout="$timeout" -rss_limit_mb=2048 -max_len=65536 \
+  "$build/tests/fuzz/fuzz_$t" -seed="$seed" -max_total_time="$secs" -timeout="$timeout" -rss_limit_mb=2048 -max_len=65536 \
     -dict="$src/tests/fuzz/json.dict" -artifact_prefix="$work/findings/" -print_final_stats=1 \
     "$work/corpus" >"$work/log" 2>&1 || rc=$?
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log" | grep -o '[0-9]*$' || echo '?')

@@ -9,8 +9,12 @@
 
 namespace tfgen {
 
+// One line by construction: a control character the user's text carries into
+// the message (a key "d\nsity" of a problem file) is printed escaped (\n, \xHH).
+std::string one_line(const std::string& text);
+
 struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& what) : std::runtime_error(one_line(what)) {}
 };
 
 // Exact rational from "2", "-1.5", "1e-3", "3/4"; throws InputError.

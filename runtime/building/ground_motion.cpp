@@ -189,6 +189,7 @@ GroundMotion read_at2(const std::string& path) {
       if (!number(tok, v)) fail(path, ln, "not a number: '" + tok + "'");
       if (static_cast<long>(g.acc.size()) == npts)
         fail(path, ln, "more values than NPTS = " + std::to_string(npts));
+      if (!std::isfinite(v * kGravity)) fail(path, ln, "'" + tok + "' g is not a finite acceleration in m/s^2");
       g.acc.push_back(v * kGravity);
     }
   }

@@ -9,8 +9,11 @@
 
 namespace tfgen::rt {
 
+// One line by construction: control characters of the user's text escaped (\n, \xHH).
+std::string one_line(const std::string& text);
+
 struct BadInput : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit BadInput(const std::string& what) : std::runtime_error(one_line(what)) {}
 };
 
 // A finite double, the whole of `text`; else BadInput "WHAT: 'text' is not a finite number".
