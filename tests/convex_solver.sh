@@ -132,7 +132,7 @@ bigcheck "^tfgen: error: [^ ]*: lmi.A\[1\]\[0\]: the number about 1e300 is outsi
 for sig in TERM HUP INT; do
   env --default-signal=INT "$tfgen" sos "$ex65" --out "$tmp/sig" >/dev/null 2>&1 &
   pid=$!
-  for _ in $(seq 1500); do [ "$(left)" -gt 0 ] && break; sleep 0.02; done
+  for _ in $(seq 6000); do [ "$(left)" -gt 0 ] && break; sleep 0.02; done  # up to 120 s: set-up is slow under load
   seen=$(left)
   kill -s $sig $pid; wait $pid 2>/dev/null; rc=$?
   sleep 0.1

@@ -197,6 +197,10 @@ GroundMotion read_at2(const std::string& path) {
     fail(path, ln, "NPTS = " + std::to_string(npts) + " but the file ends after " +
                        std::to_string(g.acc.size()) + " values");
   integrate_with_baseline(g);
+  for (std::size_t k = 0; k < g.acc.size(); ++k)
+    if (!std::isfinite(g.vel[k]) || !std::isfinite(g.disp[k]))
+      fail(path, ln, "the record's velocity or displacement overflows at sample " + std::to_string(k + 1) +
+                         " (accelerations too large to integrate in double)");
   return g;
 }
 
