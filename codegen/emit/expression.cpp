@@ -62,6 +62,12 @@ std::string exact_decimals(const std::string& s, const std::string& key) {
 
 GiNaC::ex read_expression(const std::string& text, const GiNaC::symtab& table, const std::string& key,
                           const std::string& declared) {
+  // GiNaC's parser dereferences null on a call without arguments ("exp()", "psi()"): refused before it.
+  for (std::size_t i = text.find('('); i != std::string::npos; i = text.find('(', i + 1)) {
+    const std::size_t j = text.find_first_not_of(" \t", i + 1);
+    if (j != std::string::npos && text[j] == ')')
+      throw InputError(key + ": cannot parse '" + text + "' (empty parentheses)");
+  }
   const std::string exact = exact_decimals(text, key);
   GiNaC::parser reader(table, true);
   try {
