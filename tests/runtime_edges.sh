@@ -56,14 +56,20 @@ run "$tfsim" state "$ex/ex6_2.json" --x0 5,0 --bound 1 --t-end 1 --no-plots --qu
 one_line "tfsim state --x0 5,0 --bound 1" 2
 check "  it names --x0 and --bound" grep -q -- '--x0 5,0: .*--bound' "$tmp/stderr"
 check "  nothing written" test ! -e "$tmp/s1"
-# tfsim building: a record whose first acceleration overflows the building's state at t = 0.
+# tfsim building: a record of 1e306 g integrates to a velocity beyond double: refused by the reader, one line.
 at2=$tmp/huge.AT2
 printf 'PEER\nhuge first sample\nACCELERATION TIME SERIES IN UNITS OF G\nNPTS=   4, DT=   .0100 SEC\n1e306 0 0 0\n' >"$at2"
+run "$tfsim" building --record "$at2" --gains 5 --coords relative --no-plots --quiet --out "$tmp/b0"
+one_line "tfsim building, a record of 1e306 g" 2
+check "  it names the file, the line and the sample" grep -q 'huge.AT2:5: .*overflows at sample 2' "$tmp/stderr"
+check "  nothing written" test ! -e "$tmp/b0"
+# A record of 1e300 g is read, and the building's state leaves double at the first step.
+printf 'PEER\nhuge first sample\nACCELERATION TIME SERIES IN UNITS OF G\nNPTS=   4, DT=   .0100 SEC\n1e300 0 0 0\n' >"$at2"
 run "$tfsim" building --record "$at2" --gains 5 --coords relative --no-plots --quiet --out "$tmp/b1"
-check "tfsim building, a record of 1e306 g at t = 0: exit $RC (want 1), no crash: $(head -c 160 "$tmp/stderr")" \
+check "tfsim building, a record of 1e300 g: exit $RC (want 1), no crash: $(head -c 160 "$tmp/stderr")" \
   bash -c "[ $RC -eq 1 ]"
-check "  one line per case (uncontrolled, G = 5), each failing at t = 0 s" \
-  bash -c "[ $(lines) -eq 2 ] && [ \$(grep -c '^tfsim building: relative coordinates, .*: non-finite state or control at t = 0 s$' '$tmp/stderr') -eq 2 ]"
+check "  one line per case (uncontrolled, G = 5), each failing within the first sample" \
+  bash -c "[ $(lines) -eq 2 ] && [ \$(grep -c '^tfsim building: relative coordinates, .*: non-finite state or control at t = [0-9.e-]* s$' '$tmp/stderr') -eq 2 ]"
 
 echo "== 2. the size a run would write, refused before it runs"
 run "$tfsim" "${P[@]}" --t-end 0.5 --sample 1e-9 --out "$tmp/big"

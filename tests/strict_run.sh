@@ -92,11 +92,11 @@ for integ in auto rosenbrock; do
          and s['lyapunov']['identity']['error'] > 10 * s['lyapunov']['identity']['tolerance']" \
     && ok "$integ, another plant: $(head -1 "$tmp/out.txt"), exit 1" || bad "$integ, another plant: rc $rc $(cat "$tmp/out.txt")"
 done
-# Bounded on the clock: the other plant over 1000 s (about 150M steps with auto) stops at --max-wall, exit 1.
+# Bounded on the clock: the other plant over 1e6 s with no step limit (about 1e9 steps, an hour) stops at --max-wall, exit 1.
 "$tfsim" strict "$ex/kkk_x1sq.json" --controller "$tmp/gen/kkk_x1sq/kkk_x1sq.hpp" --plant "$tmp/gen/other/kkk_other_plant.hpp" \
-  --theta theta1=2 --t-end 1000 --max-wall 2 --out "$tmp/other_wall" --no-plots >"$tmp/out.txt" 2>"$tmp/err.txt"; rc=$?
-[ $rc = 1 ] && q "$tmp/other_wall/summary.json" "s['status'] == 'limit' and s['run']['t_reached'] < 1000" \
-  && ok "another plant, --t-end 1000 --max-wall 2: stopped, exit 1: $(head -c 120 "$tmp/err.txt")" \
+  --theta theta1=2 --t-end 1e6 --sample 100 --max-steps 0 --max-wall 2 --out "$tmp/other_wall" --no-plots >"$tmp/out.txt" 2>"$tmp/err.txt"; rc=$?
+[ $rc = 1 ] && q "$tmp/other_wall/summary.json" "s['status'] == 'limit' and s['run']['t_reached'] < 1e6" \
+  && ok "another plant, --t-end 1e6 --max-steps 0 --max-wall 2: stopped, exit 1: $(head -c 120 "$tmp/err.txt")" \
   || bad "--max-wall: rc $rc $(cat "$tmp/out.txt" "$tmp/err.txt")"
 # The designed plant with every integrator: the identity holds to the tolerance derived from its settings.
 for integ in adaptive rosenbrock rk4; do
