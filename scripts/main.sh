@@ -3,7 +3,9 @@
 # generate the controller, compile it, simulate the closed loop, report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+# The tests and benchmarks are not configured: their packages come with
+# scripts/setup.sh --tests (scripts/test.sh turns them on).
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTFGEN_BUILD_TESTS=OFF -DTFGEN_BUILD_BENCH=OFF >/dev/null
 cmake --build build -j"$(nproc)" --target tfgen tfsim
 out=runs/main
 mkdir -p "$out"

@@ -1,14 +1,29 @@
 #!/usr/bin/env bash
 # Installs the Debian packages tfgen needs on a fresh Debian 12 machine.
+#   scripts/setup.sh          what the main job uses: the compilers, the
+#                             libraries of tfgen and tfsim, CSDP, gnuplot
+#   scripts/setup.sh --tests  also what the tests and benchmarks use: Catch2,
+#                             Google Benchmark, the SymPy/cvxopt/SciPy peers,
+#                             Octave (the MEX tests), GNU parallel, the
+#                             libFuzzer runtime and LLVM tools
 set -euo pipefail
+tests=0
+for a in "$@"; do
+  case "$a" in
+    --tests) tests=1 ;;
+    *) echo "setup.sh: error: unknown option '$a' (use --tests)" >&2; exit 2 ;;
+  esac
+done
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
+main=(build-essential cmake pkg-config clang
+      libginac-dev libcln-dev libeigen3-dev libfmt-dev nlohmann-json3-dev libcli11-dev
+      libboost-dev libsdp-dev gnuplot-nox)
+test=(catch2 libbenchmark-dev libclang-rt-14-dev llvm time
+      python3-sympy python3-cvxopt python3-numpy python3-scipy
+      octave liboctave-dev parallel)
+pkgs=("${main[@]}")
+if [ "$tests" = 1 ]; then pkgs+=("${test[@]}"); fi
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends \
-  build-essential cmake pkg-config clang libclang-rt-14-dev llvm \
-  libginac-dev libcln-dev ginac-tools \
-  libeigen3-dev libfmt-dev catch2 nlohmann-json3-dev libcli11-dev \
-  libboost-dev libbenchmark-dev gnuplot-nox time \
-  libsdp-dev python3-sympy python3-cvxopt python3-numpy python3-scipy \
-  octave liboctave-dev parallel >/dev/null
+$SUDO apt-get install -y -qq --no-install-recommends "${pkgs[@]}" >/dev/null
