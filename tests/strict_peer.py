@@ -90,9 +90,21 @@ def points(D, rng):
         yield x + yr + th, c + kappa + [g for row in G for g in row], theta
 
 
+class _Exprs(list):
+    """A list whose str() is short: lambdify puts str(expr) in the function's
+    docstring, and printing the un-CSE'd laws took 90 % of lambdify's time."""
+    def __str__(self):
+        return f"<{len(self)} expressions>"
+
+
+def lambdify_mp(args, exprs):
+    """lambdify to mpmath after one sympy.cse of all exprs."""
+    return sp.lambdify(args, _Exprs(exprs), "mpmath", cse=lambda e: sp.cse(list(e)))
+
+
 def peer_values(D, outputs):
     """(in, par) -> the outputs in mpmath, None where not a finite real."""
-    f = sp.lambdify(D.in_syms + D.par_syms, outputs, "mpmath", cse=True)
+    f = lambdify_mp(D.in_syms + D.par_syms, outputs)
     return lambda i, q: [real(v) for v in f(*[mp.mpf(a) for a in i + q])]
 
 
@@ -105,10 +117,10 @@ def identity_residual(D, outputs, parts):
     u, th_dot, z, w = outputs[0], outputs[1:1 + p], parts["z"], parts["w"]
     ths, u_in = sp.symbols(f"theta_1:{p + 1}"), sp.Symbol("u_in")
     damp = [D.c[k] + (D.kappa[k] * (w[k].T * w[k])[0] if D.damping else 0) for k in range(n)]
-    laws = sp.lambdify(D.in_syms + D.par_syms, [u] + list(th_dot) + damp, "mpmath", cse=True)
-    fz = sp.lambdify(D.in_syms + D.par_syms, z, "mpmath", cse=True)
+    laws = lambdify_mp(D.in_syms + D.par_syms, [u] + list(th_dot) + damp)
+    fz = lambdify_mp(D.in_syms + D.par_syms, list(z))
     xdot = [(D.x[k + 1] if k < n - 1 else D.beta * u_in) + D.f[k] + (D.phi[k].T * sp.Matrix(ths))[0] for k in range(n)]
-    plant = sp.lambdify(D.x + [u_in] + list(ths), xdot, "mpmath", cse=True)
+    plant = lambdify_mp(D.x + [u_in] + list(ths), xdot)
 
     def at(i, q, theta):
         with mp.workdps(60):  # at 40 digits the derivative along huge values left 2e-24 (n5_elementary)
@@ -184,7 +196,7 @@ def check_plant(name, out, ns, D, rows):
     n, p = D.n, D.p
     ths, u = sp.symbols(f"theta_1:{p + 1}"), sp.Symbol("u_in")
     xdot = [(D.x[k + 1] if k < n - 1 else D.beta * u) + D.f[k] + (D.phi[k].T * sp.Matrix(ths))[0] for k in range(n)]
-    f = sp.lambdify(D.x + [u] + list(ths), xdot, "mpmath", cse=True)
+    f = lambdify_mp(D.x + [u] + list(ths), xdot)
     prow = [i[:n] + [q[0]] + th for i, q, th in rows]  # u: any number
     got = run_compiled(out, ns + "_plant.hpp", ns + "_plant", prow)
     worst = 0.0
