@@ -329,3 +329,17 @@ set_tests_properties(strict_run PROPERTIES TIMEOUT 900)
 
 # --- Fuzz targets and their regression inputs (docs/testing.md) ---------------
 add_subdirectory(fuzz)
+
+# --- The whole suite ------------------------------------------------------------
+# One compile cache for every test (content-addressed: header, compiler and
+# flags), so that a controller several tests simulate is compiled once per
+# run of the suite; tests of the cache itself pass a private --cache.
+get_property(tfgen_all_tests DIRECTORY PROPERTY TESTS)
+set_property(TEST ${tfgen_all_tests} APPEND PROPERTY ENVIRONMENT "TFGEN_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/tfsim_cache")
+# The longest first, so that ctest -j keeps both cores busy to the end (seconds
+# of the last measured run; ctest reuses its own measurements once it has them).
+set_tests_properties(tfsim_cli PROPERTIES COST 150)
+set_tests_properties(docs_building_stale PROPERTIES COST 120)
+set_tests_properties(embedded_strict_compile PROPERTIES COST 70)
+set_tests_properties(strict_peer PROPERTIES COST 60)
+set_tests_properties(runtime PROPERTIES COST 40)

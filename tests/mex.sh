@@ -76,7 +76,7 @@ check strict_pendulum 11 strict "$src/examples/strict/pendulum.json" --name stri
 # Chapter 5's loop: ode45 in Octave around the MEX against tfsim, 4 s.
 ch5=$work/ch5
 if "$tfsim" --n 3 --rho 3 --known a0=0 --plant b0=1,a2=1,a1=5 --gains kappa=0.5 --t-end 4 --out "$ch5/run" \
-     --no-plots --quiet --cache "$work/cache" >"$work/tfsim.txt" 2>&1 &&
+     --no-plots --quiet --cache "${TFGEN_CACHE_DIR:-$work/cache}" >"$work/tfsim.txt" 2>&1 &&
    octave_run "addpath('$src/tests/mex'); addpath('$work/lin_n3/mex'); ch5_loop('lin_n3', '$ch5/run/trajectory.csv');" >"$work/ch5.txt" 2>&1
 then ok "$(cat "$work/ch5.txt")"; else bad "ch5 loop: $(tail -n 3 "$work/tfsim.txt" 2>&1; tail -n 3 "$work/ch5.txt" 2>&1)"; fi
 

@@ -7,7 +7,7 @@ set -u
 tfgen=$1; tfsim=$2; src=$3
 py=/usr/bin/python3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-export TFGEN_CACHE_DIR=$tmp/cache
+export TFGEN_CACHE_DIR=${TFGEN_CACHE_DIR:-$tmp/cache}  # the suite's shared cache under CTest
 ex=$src/examples/convex
 fails=0
 ok() { echo "ok: $*"; }

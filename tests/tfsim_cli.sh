@@ -9,7 +9,7 @@ fake_cxx=$2
 tfgen=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-CACHE=$tmp/cache
+CACHE=${TFGEN_CACHE_DIR:-$tmp/cache}  # the suite's shared cache under CTest
 OUT=$tmp/out
 fails=0
 
