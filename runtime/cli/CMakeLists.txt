@@ -15,7 +15,7 @@ target_compile_options(tfbuild PRIVATE -Wall -Wextra)
 set_target_properties(tfsim tfbuild PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/runtime)
 
 # `tfsim state`: the Part II closed loops; it generates the plant (tfgen_convex).
-add_library(tfgen_state_cli STATIC state_cli.cpp)
+add_library(tfgen_state_cli STATIC state_cli.cpp roa_file.cpp)
 target_link_libraries(tfgen_state_cli PUBLIC tfgen_state tfgen_convex CLI11::CLI11)
 target_include_directories(tfgen_state_cli PRIVATE ${PROJECT_SOURCE_DIR}/runtime)
 target_compile_options(tfgen_state_cli PRIVATE -Wall -Wextra)

@@ -4,6 +4,7 @@
 #include "cli/state_cli.hpp"
 
 #include "cli/parse_cli.hpp"
+#include "cli/roa_file.hpp"
 
 #include "convex/plant.hpp"
 #include "convex/problem.hpp"
@@ -37,7 +38,7 @@ using state::RunSettings;
 using state::Study;
 
 struct Args {
-  std::string problem, controller, out, integrator = "adaptive", portrait, basin, cache, cxx, shard;
+  std::string problem, controller, out, integrator = "adaptive", portrait, basin, cache, cxx, shard, roa;
   std::vector<std::string> x0, param;
   double t_end = 0, dt = 1e-3, rtol = 1e-9, atol = 1e-12, sample = 0.01, bound = 1e6, tol = 1e-3, max_wall = 60;
   int per_side = 8, threads = 0;
@@ -299,7 +300,7 @@ void basins(Study& st, const std::vector<std::vector<double>>& ps, const RunSett
   const state::System& sys = *st.system;
   for (std::size_t k = 0; k < ps.size(); ++k) {
     Progress progress(!quiet && progress_terminal(), fmt::format("basin {} of {}", k + 1, ps.size()), rs.integ.t_end);
-    state::BasinRun b{ps[k], {}, basin_of(st, k, ps[k], rs, threads, progress, plan, items)};
+    state::BasinRun b{ps[k], {}, basin_of(st, k, ps[k], rs, threads, progress, plan, items), {}};
     if (plan.shard.given) continue;  // a shard writes shard.json only
     b.data = "sample,outcome";
     for (const auto& x : sys.problem().states) b.data += "," + x;
@@ -323,6 +324,12 @@ void write_study(const Study& st, const fs::path& out, bool no_plots) {
     files.emplace_back(fmt::format("equilibria_{:02}.csv", k + 1), eq);
   }
   for (std::size_t k = 0; k < st.basins.size(); ++k) files.emplace_back(fmt::format("basin_{:02}.csv", k + 1), st.basins[k].data);
+  if (st.roa) {  // the curves {V = gamma} of the figures
+    for (std::size_t k = 0; k < st.portraits.size(); ++k)
+      files.emplace_back(fmt::format("roa_portrait_{:02}.csv", k + 1), state::roa_portrait_curve(st, k));
+    for (std::size_t k = 0; k < st.basins.size(); ++k)
+      if (st.box.index.size() >= 2) files.emplace_back(fmt::format("roa_basin_{:02}.csv", k + 1), state::roa_basin_curve(st, k));
+  }
   auto flush = [&] {
     std::vector<OutputFile> of;
     for (const auto& [name, text] : files) of.push_back({name, text});
@@ -340,6 +347,36 @@ void write_study(const Study& st, const fs::path& out, bool no_plots) {
   flush();
 }
 
+// --roa: every run and basin sample that starts inside the certified set must
+// converge (spec region-of-attraction.md section 5); 1 when one did not.
+int roa_verdict(const Study& st, bool quiet) {
+  const long long failed = state::roa_failures(st);
+  if (failed > 0) {
+    std::string first;
+    for (const auto& b : st.basins)
+      if (first.empty() && !b.roa.failed.empty()) {
+        const auto& smp = b.result.samples[static_cast<std::size_t>(b.roa.failed.front())];
+        first = fmt::format(" (first: sample {} at x0 = ({}), {})", b.roa.failed.front(), fmt::join(smp.x0, ", "),
+                            state::outcome_name(smp.stats.outcome));
+      }
+    std::fprintf(stderr, "tfsim state: --roa: %lld trajectories that start inside {V < %s} did not converge%s: a failure "
+                 "of the certificate or of the simulation\n", failed, st.roa->gamma_text.c_str(), first.c_str());
+    return 1;
+  }
+  if (!quiet)
+    for (const auto& b : st.basins) {
+      if (b.roa.inside == 0) {
+        std::printf("roa: no sample inside {V < %s}: the basin says nothing of the certificate\n", st.roa->gamma_text.c_str());
+        continue;
+      }
+      const double cov = b.roa.coverage();
+      std::printf("roa: %lld of %zu samples inside {V < %s}, all converged; coverage %s of the converged samples\n",
+                  b.roa.inside, b.result.samples.size(), st.roa->gamma_text.c_str(),
+                  std::isnan(cov) ? "-" : fmt::format("{:.2f} %", 100 * cov).c_str());
+    }
+  return 0;
+}
+
 int run(const Args& a, const std::string& command, const SweepCommand& sweep, const SweepPlan& plan) {
   convex::Problem pr;
   try {
@@ -351,6 +388,7 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
   const fs::path out = a.out;
   Study st;
   st.command = command, st.problem_file = a.problem;
+  if (!a.roa.empty()) st.roa = read_roa(a.roa, pr);
   const auto x0s = initial_states(a, pr);
   const auto ps = parameter_values(a, pr, st);
   if (x0s.empty() && a.portrait.empty() && a.basin.empty())
@@ -385,6 +423,8 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
   if (!a.portrait.empty()) portraits(st, ps, rs, a.per_side);
   json items = json::array();
   if (!a.basin.empty()) basins(st, ps, rs, threads, a.quiet, plan, items);
+  if (st.roa)
+    for (auto& b : st.basins) b.roa = state::roa_count(*st.roa, b.result, b.p);
   if (plan.shard.given) {
     write_shard(out.string(), sweep, plan.shard, items);
     if (!a.quiet)
@@ -412,6 +452,7 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
                   b.result.samples.size(), b.result.diverged, b.result.slow);
     std::printf("wrote %s/summary.json and %s/report.md\n", out.c_str(), out.c_str());
   }
+  if (st.roa && roa_verdict(st, a.quiet) != 0) status = 1;
   return status;
 }
 
@@ -446,6 +487,8 @@ int state_main(int argc, char** argv, const ShardSet* merged) {
   auto* max_out = app.add_option("--max-output", max_output,
                                  "refuse a run whose output is estimated above this many bytes (k, M, G suffixes; "
                                  "default 2G; 0: no limit)");
+  app.add_option("--roa", a.roa, "a certificate NAME.roa.json (tfgen roa): draw {V = gamma}, count the samples "
+                 "inside it; exit 1 when one of them does not converge");
   app.add_flag("--linearised", a.linearised, "simulate the linearisation x' = Ax + Bu at 0 instead (Figure 6.2)");
   app.add_flag("--no-plots", a.no_plots, "skip the PNG figures");
   app.add_flag("--quiet", a.quiet, "print nothing on success");

@@ -6,6 +6,8 @@ add_library(tfgen_state STATIC
   run.cpp        # one run: outcome, time to converge, max |u|, min G
   portrait.cpp   # boundary starts and equilibria (Figures 6.3-6.5, 7.1)
   basin.cpp      # the seeded Monte Carlo over initial states
+  roa.cpp        # a certified set {V < gamma}: inside, the counts, the curve
+  roa_study.cpp  # its part of summary.json, report.md and the figures
   study.cpp      # summary.json
   report.cpp     # report.md
   figures.cpp)   # figures.gp and its PNGs

@@ -70,6 +70,13 @@ std::string phase(const Study& st, std::vector<std::string>& figs) {
          runs_plot(st, nullptr, sep) + "\nset autoscale\n";
 }
 
+// With --roa: the certified set's boundary {V = gamma} (its data file written by write_study).
+std::string roa_plot(const Study& st, const std::string& csv) {
+  if (!st.roa) return "";
+  return fmt::format(", '{}' using 1:2 with lines lw 3 lc rgb '#0072b2' title 'boundary of the certified set V < {}'", csv,
+                     st.roa->gamma_text);
+}
+
 // Figures 6.3-6.5: the trajectories from the boundary, the equilibria, the runs of this p.
 std::string portrait(const Study& st, std::size_t k, std::vector<std::string>& figs) {
   const std::string png = fmt::format("portrait_{:02}.png", k + 1);
@@ -80,6 +87,7 @@ std::string portrait(const Study& st, std::size_t k, std::vector<std::string>& f
   s += fmt::format("plot 'portrait_{0:02}.csv' using 1:2 with lines lc rgb '#777777' notitle, "
                    "'equilibria_{0:02}.csv' using 1:2 with points pt 7 ps 1.5 lc rgb '#d00000' title 'equilibria'",
                    k + 1);
+  s += roa_plot(st, fmt::format("roa_portrait_{:02}.csv", k + 1));
   return s + runs_plot(st, &st.portraits[k].p, sep) + "\nset autoscale\n";
 }
 
@@ -113,10 +121,11 @@ std::string basin(const Study& st, std::size_t k, std::vector<std::string>& figs
       "set key below\n"
       "plot '{4}' using {5}:($2==0?${6}:1/0):{7} with points pt 7 ps 0.4 lc palette title 'converged', "
       "'' using {5}:($2==1?${6}:1/0) with points pt 2 ps 0.8 lc rgb '#d00000' title 'diverged', "
-      "'' using {5}:($2==2?${6}:1/0) with points pt 6 ps 0.8 lc rgb '#000000' title 'slow'\n"
+      "'' using {5}:($2==2?${6}:1/0) with points pt 6 ps 0.8 lc rgb '#000000' title 'slow'{8}\n"
       "set key default\nunset cblabel\n",
       png, st.basins[k].p.empty() ? "" : " " + param_label(*st.system, st.basins[k].p),
-      names[static_cast<std::size_t>(st.box.index[0])], names[static_cast<std::size_t>(st.box.index[1])], csv, ci, cj, ct);
+      names[static_cast<std::size_t>(st.box.index[0])], names[static_cast<std::size_t>(st.box.index[1])], csv, ci, cj, ct,
+      roa_plot(st, fmt::format("roa_basin_{:02}.csv", k + 1)));
 }
 
 }  // namespace

@@ -118,6 +118,7 @@ std::string report_markdown(const Study& st, const std::vector<std::string>& fig
   if (!st.runs.empty()) md += runs_section(st, figs);
   if (!st.portraits.empty()) md += portraits_section(st, figs);
   if (!st.basins.empty()) md += basins_section(st, figs);
+  if (st.roa) md += roa_report(st);
   if (!st.warnings.empty()) {
     md += "## Warnings\n\n";
     for (const auto& w : st.warnings) md += "- " + w + "\n";

@@ -118,6 +118,7 @@ ordered_json summary(const Study& st) {
     for (const auto& b : st.basins) bs.push_back(basin_json(sys, st, b));
     j["basins"] = bs;
   }
+  if (st.roa) j["roa"] = roa_summary(st);
   j["warnings"] = st.warnings;
   return j;
 }

@@ -6,10 +6,12 @@
 
 #include "state/basin.hpp"
 #include "state/portrait.hpp"
+#include "state/roa.hpp"
 #include "state/run.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,7 @@ struct BasinRun {  // one parameter value
   std::vector<double> p;
   std::string data;  // basin_NN.csv
   BasinResult result;
+  RoaCount roa;  // with Study::roa: the samples inside the certified set
 };
 
 struct Study {
@@ -47,8 +50,19 @@ struct Study {
   std::vector<TrajectoryRun> runs;
   std::vector<PortraitRun> portraits;
   std::vector<BasinRun> basins;
+  std::optional<RoaSet> roa;  // --roa: the certified set {V < gamma}
   std::vector<std::string> warnings;
 };
+
+// With a certified set: the runs and basin samples that start inside it and
+// did not converge (each a failure of the certificate or of the simulation).
+long long roa_failures(const Study& s);
+// The curve {V = gamma} of portrait k / basin k (roa.hpp), "" when the figure has no plane.
+std::string roa_portrait_curve(const Study& s, std::size_t k);
+std::string roa_basin_curve(const Study& s, std::size_t k);
+// The "roa" object of summary.json and the section of report.md (roa_study.cpp).
+nlohmann::ordered_json roa_summary(const Study& s);
+std::string roa_report(const Study& s);
 
 // summary.json
 nlohmann::ordered_json summary(const Study& s);
