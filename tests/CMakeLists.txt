@@ -262,6 +262,11 @@ add_test(NAME convex_add_controller COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_a
 # the basin Monte Carlo (deterministic on 1 and 2 threads), u and G of a run
 # against SymPy, bad input.
 add_test(NAME state COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/state.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
+# tfsim state --roa: hand-made region-of-attraction certificates (gamma below
+# the best level along rays: every sample inside converges; too large for Van
+# der Pol: exit 1 naming the failure), a V(x, p) over a box, the curve
+# {V = gamma}, bad input.
+add_test(NAME roa_state COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roa_state.sh $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
 # Sharded sweeps (issue 16 part 2, docs/scale-out.md): the three sweeps
 # unsharded and as 4 shards through GNU parallel, merged: the same bytes;
 # missing, duplicated and foreign shards, bad --shard values: exit 2.
