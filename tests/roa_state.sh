@@ -109,6 +109,19 @@ roa "$tmp/px_bad.roa.json" "p*(x1^2 + x2^2)/2" "3" '"p"'
 [ $? -eq 1 ] && q "$tmp/p2/summary.json" "r['basins'][0]['inside_not_converged'] > 0" \
   && ok "parameter box, gamma = 3: samples inside diverge for p = 1, exit 1" || bad "parameter box, wrong gamma"
 
+# the SymPy + cvxopt peer of bench/roa.sh, (R1) with V fixed: gamma within 1e-3 of the ray minimum, not above it
+peer() {  # PROBLEM RAYMIN [ARGS]: the peer's gamma against RAYMIN
+  local f=$1 m=$2; shift 2
+  $py "$src/bench/roa_peer.py" "$f" "$@" >"$tmp/peer.json" 2>"$tmp/peer.err" \
+    && $py -c "import json,sys; g=json.load(open('$tmp/peer.json'))['gamma']; sys.exit(0 if g and $m * (1 - 1e-3) < g <= $m * (1 + 1e-6) else 1)"
+}
+m=$(raymin "-x1 + 2*x1^2*x2" "-x2" "x1^2 + x2^2")
+peer "$tmp/x1x2.json" "$m" --V "x1^2 + x2^2" && ok "peer: x1x2, V = x'x: gamma within 1e-3 of the ray minimum $m" \
+  || bad "peer x1x2: $(cat "$tmp/peer.json" "$tmp/peer.err")"
+m=$(raymin "-x2" "x1 + (x1^2 - 1)*x2" "$V")
+peer "$tmp/vdp.json" "$m" && ok "peer: vdp, the Lyapunov-equation V: gamma within 1e-3 of the ray minimum $m" \
+  || bad "peer vdp: $(cat "$tmp/peer.json" "$tmp/peer.err")"
+
 # bad input: one line, exit 2, nothing written
 badcase() {  # WHAT FILE PATTERN
   "$tfsim" state "$tmp/vdp.json" --x0 1,0 --roa "$2" --out "$tmp/bad" >"$tmp/bad.txt" 2>&1

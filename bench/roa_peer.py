@@ -1,0 +1,421 @@
+#!/usr/bin/python3
+"""The peer of bench/roa.sh: the region-of-attraction programs of
+shared/spec/region-of-attraction.md written the usual way, in SymPy +
+cvxopt, with the same formulation as `tfgen roa` and no certificate.
+
+- Fixed V (section 2): maximise gamma such that
+      (x'x)^d (V - gamma) + lambda(x) V'(x)   is SOS                      (R1)
+  lambda free on the monomials of degree max(0, 2d - 2) .. 2d + deg V - deg V',
+  d (default) the smallest d >= 1 with 2d + deg V >= deg V'; one solve.
+- The V-s iteration (section 3) for --degree 4 or 6: from the quadratic V0
+  (A'P + PA = -I), shape q = V0; alternate
+    1. V fixed: gamma, lambda by (R1); V <- V / (0.99 gamma); the largest beta with
+       (1 - V) - s2 (beta - q) SOS, s2 SOS (bisection on beta);
+    2. lambda, s2 fixed: V of the degree (monomials 2 .. degree) with (R1) at
+       level 1, V - eps x'x SOS, -(V'_2 + eps x'x) SOS (V' negative definite
+       near 0), (1 - V) - s2 (beta - q) SOS, maximising beta;
+  until beta grows by less than 1e-3 (relative) or --iterations; the best
+  iterate's gamma re-optimised by (R1).
+
+The Gram bases are complete (every monomial of the degrees, no Newton
+polytope); the coefficient matching is built from SymPy polynomials.
+Closed loop: the problem file (convex-synthesis.md section 7) without inputs,
+or u = K x from a `tfgen lmi` manifest (--controller NAME.json, its K_exact).
+Parameters are not handled (no Putinar multipliers): exit 2.
+
+Usage: roa_peer.py FILE.json [--controller NAME.json] [--V EXPR] [--d D]
+                   [--degree 2|4|6] [--iterations N] [--shape Q]
+prints one JSON line {"name", "n", "degree", "d", "gamma", "beta",
+"iterations", "solves", "V", "status", "import_s", "setup_s", "solve_s", "total_s"}.
+"""
+import argparse, itertools, json, math, os, sys, time
+
+t0 = time.time()
+import sympy as sp
+from cvxopt import matrix, spmatrix, solvers
+import numpy as np
+
+t_import = time.time() - t0
+solvers.options.update({"show_progress": False, "abstol": 1e-8, "reltol": 1e-8, "feastol": 1e-8, "maxiters": 200})
+EPS = 1e-6
+BACKOFF = 0.99  # step 1 scales V by 0.99 gamma: (R1) strictly feasible at level 1
+clock = {"solve": 0.0, "solves": 0}
+
+
+# --- polynomials as {exponent tuple: float} -------------------------------------------------
+def monomials(n, lo, hi):
+    out = []
+    for d in range(lo, hi + 1):
+        for c in itertools.combinations_with_replacement(range(n), d):
+            e = [0] * n
+            for i in c:
+                e[i] += 1
+            out.append(tuple(e))
+    return out
+
+
+def pdict(expr, X):
+    return {m: float(c) for m, c in sp.Poly(sp.expand(expr), *X).terms() if c != 0}
+
+
+def pmul(a, b):
+    out = {}
+    for ma, ca in a.items():
+        for mb, cb in b.items():
+            m = tuple(x + y for x, y in zip(ma, mb))
+            out[m] = out.get(m, 0.0) + ca * cb
+    return out
+
+
+def padd(a, b, s=1.0):
+    out = dict(a)
+    for m, c in b.items():
+        out[m] = out.get(m, 0.0) + s * c
+    return out
+
+
+def deg(p):
+    return max((sum(m) for m, c in p.items() if abs(c) > 0), default=0)
+
+
+def norm_power(n, d):
+    sq = {tuple(2 if k == i else 0 for k in range(n)): 1.0 for i in range(n)}
+    out = {tuple([0] * n): 1.0}
+    for _ in range(d):
+        out = pmul(out, sq)
+    return out
+
+
+# --- an SOS program: free scalars, PSD Gram matrices, polynomial identities -----------------
+class Program:
+    def __init__(self):
+        self.nfree, self.grams, self.cons = 0, [], []
+
+    def free(self, k):
+        self.nfree += k
+        return list(range(self.nfree - k, self.nfree))
+
+    def gram(self, basis):
+        self.grams.append(basis)
+        return len(self.grams) - 1
+
+    def identity(self, terms, grams):
+        """sum of var * poly (var None: a constant poly) + sum of mult * z'Gz = 0, coefficient-wise."""
+        self.cons.append((terms, grams))
+
+    def solve(self, cost):
+        """minimise sum cost[var] var: the free values and the Gram matrices, or None."""
+        pairs = [[(i, j) for i in range(len(b)) for j in range(i, len(b))] for b in self.grams]
+        offs, nv = [], self.nfree
+        for p in pairs:
+            offs.append(nv)
+            nv += len(p)
+        rows = []
+        for terms, grams in self.cons:
+            r = {}
+            for var, poly in terms:
+                for m, c in poly.items():
+                    e = r.setdefault(m, [0.0, {}])
+                    if var is None:
+                        e[0] += c
+                    else:
+                        e[1][var] = e[1].get(var, 0.0) + c
+            for g, mult in grams:
+                b = self.grams[g]
+                for k, (i, j) in enumerate(pairs[g]):
+                    zz = tuple(x + y for x, y in zip(b[i], b[j]))
+                    for m, c in mult.items():
+                        mm = tuple(x + y for x, y in zip(zz, m))
+                        e = r.setdefault(mm, [0.0, {}])
+                        e[1][offs[g] + k] = e[1].get(offs[g] + k, 0.0) + c * (1.0 if i == j else 2.0)
+            rows += [r[m] for m in sorted(r)]
+        # drop empty rows (infeasible when their constant is not 0) and dependent rows of free variables alone
+        keep, dense = [], []
+        for const, coefs in rows:
+            coefs = {k: v for k, v in coefs.items() if v != 0}
+            if not coefs:
+                if abs(const) > 1e-9:
+                    return None
+                continue
+            if all(k < self.nfree for k in coefs):
+                v = np.zeros(self.nfree)
+                for k, c in coefs.items():
+                    v[k] = c
+                if dense and np.linalg.matrix_rank(np.array(dense + [v])) == len(dense):
+                    continue
+                dense.append(v)
+            keep.append((const, coefs))
+        I, J, V = [], [], []
+        for r, (const, coefs) in enumerate(keep):
+            for k, v in coefs.items():
+                I.append(r), J.append(k), V.append(v)
+        A = spmatrix(V, I, J, (len(keep), nv))
+        b = matrix([-const for const, _ in keep])
+        Gs, hs = [], []
+        for g, p in enumerate(pairs):
+            nz = len(self.grams[g])
+            SI, SJ, SV = [], [], []
+            for k, (i, j) in enumerate(p):
+                for a, c in {(i, j), (j, i)}:
+                    SI.append(a * nz + c), SJ.append(offs[g] + k), SV.append(-1.0)
+            Gs.append(spmatrix(SV, SI, SJ, (nz * nz, nv)))
+            hs.append(matrix(0.0, (nz, nz)))
+        c = matrix([float(cost.get(k, 0.0)) for k in range(nv)])
+        t = time.time()
+        try:
+            sol = solvers.sdp(c, Gs=Gs, hs=hs, A=A, b=b)
+        except (ValueError, ArithmeticError) as e:
+            if os.environ.get("ROA_PEER_DEBUG"): print("sdp exception:", e, file=sys.stderr)
+            sol = {"status": "failed", "x": None}
+        clock["solve"] += time.time() - t
+        clock["solves"] += 1
+        if os.environ.get("ROA_PEER_DEBUG"):
+            print("sdp:", sol["status"], sol.get("primal infeasibility"), sol.get("relative gap"), file=sys.stderr)
+        # cvxopt's "unknown" (stopped on numerical trouble) is taken when its point is feasible and near optimal
+        near = sol["status"] == "unknown" and sol["x"] is not None and (sol.get("primal infeasibility") or 1) < 1e-6 \
+            and abs(sol.get("relative gap") or 1) < 1e-4
+        if sol["x"] is None or not (sol["status"] == "optimal" or near):
+            return None
+        x = sol["x"]
+        mats = []
+        for g, p in enumerate(pairs):
+            nz = len(self.grams[g])
+            M = np.zeros((nz, nz))
+            for k, (i, j) in enumerate(p):
+                M[i, j] = M[j, i] = x[offs[g] + k]
+            mats.append(M)
+        return [x[k] for k in range(self.nfree)], mats
+
+
+def gram_poly(basis, M):
+    out = {}
+    for i, bi in enumerate(basis):
+        for j, bj in enumerate(basis):
+            if M[i, j] != 0:
+                m = tuple(x + y for x, y in zip(bi, bj))
+                out[m] = out.get(m, 0.0) + M[i, j]
+    return out
+
+
+# --- the closed loop --------------------------------------------------------------------------
+def closed_loop(path, controller):
+    pr = json.load(open(path))
+    if pr.get("parameters"):
+        print(json.dumps({"name": pr["name"], "status": "parameters: the peer has no Putinar multipliers"}))
+        sys.exit(2)
+    X = sp.symbols(pr["states"])
+    loc = {str(s): s for s in X}
+    ex = lambda t: sp.sympify(str(t).replace("^", "**"), locals=loc)
+    F = [ex(t) for t in pr["f"]]
+    if pr.get("inputs"):
+        if not controller:
+            sys.exit(f"{path}: inputs: give --controller NAME.json (a tfgen lmi manifest)")
+        K = [[sp.Rational(v) for v in row] for row in json.load(open(controller))["controller"]["K_exact"]]
+        u = [sum(K[k][i] * X[i] for i in range(len(X))) for k in range(len(K))]
+        F = [F[i] + sum(ex(pr["g"][i][k]) * u[k] for k in range(len(u))) for i in range(len(X))]
+    F = [sp.expand(f) for f in F]  # h > 0: the sign of V' is the numerator's
+    if not all(f.is_polynomial(*X) for f in F):
+        sys.exit(f"{path}: f: not polynomial (SOS needs a polynomial closed loop)")
+    return pr["name"], X, F
+
+
+def lyapunov_V(X, F):
+    n = len(X)
+    A = sp.Matrix([[sp.diff(f, x).subs({y: 0 for y in X}) for x in X] for f in F])
+    ps = sp.symbols(f"p0:{n * (n + 1) // 2}")
+    it = iter(ps)
+    P = sp.zeros(n, n)
+    for i in range(n):
+        for j in range(i, n):
+            P[i, j] = P[j, i] = next(it)
+    P = P.subs(sp.solve(list(A.T * P + P * A + sp.eye(n)), ps))
+    x = sp.Matrix(X)
+    return sp.expand((x.T * P * x)[0])
+
+
+def vdot(V, X, F):
+    return pdict(sum(sp.diff(V, x) * f for x, f in zip(X, F)), X)
+
+
+def default_d(degV, degVd):
+    d = 1
+    while 2 * d + degV < degVd:
+        d += 1
+    return d
+
+
+# --- (R1) with V fixed --------------------------------------------------------------------------
+def r1_shape(n, degV, degVd, d):
+    top = 2 * d + degV
+    dl = top - degVd
+    if dl < 0:
+        sys.exit(f"--d {d}: (x'x)^d (V - gamma) has degree {top} below deg V' = {degVd}")
+    lo_l = max(0, min(2 * d - 2, dl))
+    lam = monomials(n, lo_l, dl)
+    basis = monomials(n, min(2 * d, lo_l + 2) // 2, top // 2)
+    return lam, basis
+
+
+def level(Vp, Vdp, n, d):
+    """max gamma of (R1) for V (dict): (gamma, lambda dict) or None."""
+    lam, basis = r1_shape(n, deg(Vp), deg(Vdp), d)
+    pr = Program()
+    g, ls = pr.free(1)[0], pr.free(len(lam))
+    N = norm_power(n, d)
+    terms = [(None, pmul(N, Vp)), (g, {m: -c for m, c in N.items()})]
+    terms += [(v, pmul({m: 1.0}, Vdp)) for v, m in zip(ls, lam)]
+    pr.identity(terms, [(pr.gram(basis), {tuple([0] * n): -1.0})])
+    out = pr.solve({g: -1.0})
+    if out is None:
+        return None
+    x, _ = out
+    return x[0], {m: x[v] for v, m in zip(ls, lam)}
+
+
+# --- the V-s iteration ----------------------------------------------------------------------------
+def beta_feasible(Vp, q, n, beta, degV):
+    """(1 - V) - s2 (beta - q) SOS with s2 SOS, s2 of the degree step 2 needs: degV (the target) - 2."""
+    pr = Program()
+    b2 = monomials(n, 0, (degV - 2) // 2)
+    s2 = pr.gram(b2)
+    one = {tuple([0] * n): 1.0}
+    pr.identity([(None, padd(one, Vp, -1.0))],
+                [(s2, padd({m: -beta * c for m, c in one.items()}, q)), (pr.gram(monomials(n, 0, degV // 2)), {tuple([0] * n): -1.0})])
+    out = pr.solve({})
+    return None if out is None else gram_poly(b2, out[1][0])
+
+
+def largest_beta(Vp, q, n, degV, X):
+    """the largest beta of step 1 by bisection: (beta, s2) or None."""
+    hi = math.inf
+    rng = np.random.default_rng(1)
+    for _ in range(400):  # an upper bound: q on {V = 1} along random rays (V(r u) grows with r near 0)
+        u = rng.normal(size=n)
+        u /= np.linalg.norm(u)
+        ev = lambda p, r: sum(c * np.prod((r * u) ** np.array(m)) for m, c in p.items())
+        r0, r1 = 0.0, 1.0
+        while ev(Vp, r1) < 1 and r1 < 1e3:
+            r0, r1 = r1, 2 * r1
+        for _ in range(40):
+            rm = (r0 + r1) / 2
+            r0, r1 = (rm, r1) if ev(Vp, rm) < 1 else (r0, rm)
+        hi = min(hi, ev(q, r1))
+    lo, best = 0.0, None
+    for _ in range(40):
+        if hi - lo <= 1e-3 * hi:
+            break
+        mid = (lo + hi) / 2
+        s2 = beta_feasible(Vp, q, n, mid, degV)
+        if s2 is None:
+            hi = mid
+        else:
+            lo, best = mid, s2
+    return (lo, best) if best is not None else None
+
+
+def search_V(n, degV, lam, s2, q, X, F, d, V2dot):
+    """step 2: V (dict) and beta, or None."""
+    Vm = monomials(n, 2, degV)
+    grads = [vdot(sp.Mul(*[x ** e for x, e in zip(X, m)]), X, F) for m in Vm]
+    pr = Program()
+    vs, beta = pr.free(len(Vm)), pr.free(1)[0]
+    N = norm_power(n, d)
+    zero = tuple([0] * n)
+    one = {zero: 1.0}
+    r1_basis = r1_shape(n, degV, max(deg(gr) for gr in grads), d)[1]
+    terms = [(v, padd(pmul(N, {m: 1.0}), pmul(lam, gr))) for v, m, gr in zip(vs, Vm, grads)]
+    pr.identity(terms + [(None, {m: -c for m, c in N.items()})], [(pr.gram(r1_basis), {zero: -1.0})])
+    eps_sq = {tuple(2 if k == i else 0 for k in range(n)): EPS for i in range(n)}
+    pr.identity([(v, {m: 1.0}) for v, m in zip(vs, Vm)] + [(None, {m: -c for m, c in eps_sq.items()})],
+                [(pr.gram(monomials(n, 1, degV // 2)), {zero: -1.0})])
+    quad = [(v, {mm: -c for mm, c in V2dot[m].items()}) for v, m in zip(vs, Vm) if sum(m) == 2]
+    pr.identity(quad + [(None, {m: -c for m, c in eps_sq.items()})], [(pr.gram(monomials(n, 1, 1)), {zero: -1.0})])
+    pr.identity([(None, padd(one, pmul(s2, q)))] + [(v, {m: -1.0}) for v, m in zip(vs, Vm)] +
+                [(beta, {m: -c for m, c in s2.items()})], [(pr.gram(monomials(n, 0, degV // 2)), {zero: -1.0})])
+    out = pr.solve({beta: -1.0})
+    if out is None:
+        return None
+    x, _ = out
+    return {m: x[v] for v, m in zip(vs, Vm)}, x[beta]
+
+
+def to_expr(p, X):
+    return sum(sp.Float(c, 12) * sp.Mul(*[x ** e for x, e in zip(X, m)]) for m, c in sorted(p.items()) if abs(c) > 1e-12)
+
+
+def iterate(X, F, V0, q, degree, iterations, d):
+    n = len(X)
+    V2dot = {}
+    for m in monomials(n, 2, 2):  # the quadratic part of (grad m) . F: V'_2 for V's quadratic coefficients
+        V2dot[m] = {mm: c for mm, c in vdot(sp.Mul(*[x ** e for x, e in zip(X, m)]), X, F).items() if sum(mm) == 2}
+    Vp, best, prev, its = pdict(V0, X), None, None, 0
+    for its in range(1, iterations + 1):
+        Vdp = vdot(to_expr(Vp, X), X, F)
+        dd = d or default_d(deg(Vp), deg(Vdp))
+        r = level(Vp, Vdp, n, dd)
+        if r is None or r[0] <= 0:
+            break
+        gamma, lam = r
+        Vp = {m: c / (BACKOFF * gamma) for m, c in Vp.items()}  # (R1) holds at level 1 with room: step 2 can move
+        b = largest_beta(Vp, q, n, degree, X)
+        if b is None:
+            break
+        beta, s2 = b
+        if os.environ.get("ROA_PEER_DEBUG"):
+            print(f"iteration {its}: gamma {gamma:.6g}, beta {beta:.6g}", file=sys.stderr)
+        if best is None or beta > best[1]:
+            best = (Vp, beta)
+        if prev is not None and beta < prev * (1 + 1e-3):
+            break
+        prev = beta
+        step = search_V(n, degree, lam, s2, q, X, F, dd, V2dot)
+        if step is None:
+            break
+        Vp = {m: c for m, c in step[0].items() if abs(c) > 1e-9}
+    return best, its
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("problem")
+    ap.add_argument("--controller")
+    ap.add_argument("--V")
+    ap.add_argument("--d", type=int, default=0)
+    ap.add_argument("--degree", type=int, default=2, choices=[2, 4, 6])
+    ap.add_argument("--iterations", type=int, default=10)
+    ap.add_argument("--shape", help="q of the V-s iteration (default V0)")
+    a = ap.parse_args()
+    name, X, F = closed_loop(a.problem, a.controller)
+    n = len(X)
+    V0 = sp.expand(sp.sympify(a.V.replace("^", "**"), locals={str(x): x for x in X})) if a.V else lyapunov_V(X, F)
+    t1 = time.time()
+    out = {"name": name, "n": n, "degree": a.degree, "status": "ok", "beta": None, "iterations": 0}
+    if a.degree == 2:
+        Vp = pdict(V0, X)
+        Vdp = vdot(V0, X, F)
+        d = a.d or default_d(deg(Vp), deg(Vdp))
+        r = level(Vp, Vdp, n, d)
+        out.update({"d": d, "gamma": r[0] if r else None, "V": str(V0).replace("**", "^")})
+        if r is None:
+            out["status"] = "no level found"
+    else:
+        q = pdict(sp.sympify(a.shape.replace("^", "**"), locals={str(x): x for x in X}) if a.shape else V0, X)
+        best, its = iterate(X, F, V0, q, a.degree, a.iterations, a.d)
+        out["iterations"] = its
+        if best is None:
+            out.update({"status": "the iteration found no certified V", "gamma": None, "d": a.d})
+        else:
+            Vp, beta = best
+            Vdp = vdot(to_expr(Vp, X), X, F)
+            d = a.d or default_d(deg(Vp), deg(Vdp))
+            r = level(Vp, Vdp, n, d)
+            out.update({"d": d, "gamma": r[0] if r else None, "beta": beta,
+                        "V": str(to_expr(Vp, X)).replace("**", "^")})
+    t2 = time.time()
+    out.update({"solves": clock["solves"], "import_s": t_import, "setup_s": t1 - t0 + (t2 - t1 - clock["solve"]),
+                "solve_s": clock["solve"], "total_s": t2 - t0})
+    print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main()
