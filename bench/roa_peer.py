@@ -20,7 +20,8 @@ cvxopt, with the same formulation as `tfgen roa` and no certificate.
 The Gram bases are complete (every monomial of the degrees, no Newton
 polytope); the coefficient matching is built from SymPy polynomials.
 Closed loop: the problem file (convex-synthesis.md section 7) without inputs,
-or u = K x from a `tfgen lmi` manifest (--controller NAME.json, its K_exact).
+or u = K x from a `tfgen lmi` manifest (--controller NAME.json, its K_exact;
+V by default its P, else the quadratic V0 of A'P + PA = -I).
 Parameters are not handled (no Putinar multipliers): exit 2.
 
 Usage: roa_peer.py FILE.json [--controller NAME.json] [--V EXPR] [--d D]
@@ -219,6 +220,14 @@ def closed_loop(path, controller):
     return pr["name"], X, F
 
 
+def manifest_V(X, controller):
+    """The LMI's V = x'Px of a tfgen lmi manifest (its P, decimals read exactly), or None."""
+    P = json.load(open(controller)).get("lyapunov", {}).get("P") if controller else None
+    if not P:
+        return None
+    return sp.expand(sum(sp.Rational(repr(P[i][j])) * X[i] * X[j] for i in range(len(X)) for j in range(len(X))))
+
+
 def lyapunov_V(X, F):
     n = len(X)
     A = sp.Matrix([[sp.diff(f, x).subs({y: 0 for y in X}) for x in X] for f in F])
@@ -310,7 +319,10 @@ def largest_beta(Vp, q, n, degV, X):
             hi = mid
         else:
             lo, best = mid, s2
-    return (lo, best) if best is not None else None
+    if best is None:
+        return None
+    slack = beta_feasible(Vp, q, n, BACKOFF * lo, degV)  # s2 with room: step 2 can move
+    return lo, slack if slack is not None else best
 
 
 def search_V(n, degV, lam, s2, q, X, F, d, V2dot):
@@ -371,6 +383,8 @@ def iterate(X, F, V0, q, degree, iterations, d):
         step = search_V(n, degree, lam, s2, q, X, F, dd, V2dot)
         if step is None:
             break
+        if os.environ.get("ROA_PEER_DEBUG"):
+            print(f"  step 2: beta {step[1]:.6g}", file=sys.stderr)
         Vp = {m: c for m, c in step[0].items() if abs(c) > 1e-9}
     return best, its
 
@@ -387,7 +401,8 @@ def main():
     a = ap.parse_args()
     name, X, F = closed_loop(a.problem, a.controller)
     n = len(X)
-    V0 = sp.expand(sp.sympify(a.V.replace("^", "**"), locals={str(x): x for x in X})) if a.V else lyapunov_V(X, F)
+    V0 = sp.expand(sp.sympify(a.V.replace("^", "**"), locals={str(x): x for x in X})) if a.V else \
+        manifest_V(X, a.controller) or lyapunov_V(X, F)
     t1 = time.time()
     out = {"name": name, "n": n, "degree": a.degree, "status": "ok", "beta": None, "iterations": 0}
     if a.degree == 2:
