@@ -1,6 +1,7 @@
 // `tfsim state FILE --controller HDR ...`: the closed loops of thesis Part II
 // (docs/convex.md, issue 13). Exit status: 0 the study ran (whatever its
-// runs did: divergence is a result here), 1 a tool failed, 2 bad input.
+// runs did: divergence is a result here), 1 a tool failed or, with --roa, a
+// trajectory that starts inside the certified set did not converge, 2 bad input.
 #pragma once
 
 #include "sim/shard.hpp"
