@@ -7,15 +7,21 @@ cvxopt, with the same formulation as `tfgen roa` and no certificate.
       (x'x)^d (V - gamma) + lambda(x) V'(x)   is SOS                      (R1)
   lambda free on the monomials of degree max(0, 2d - 2) .. 2d + deg V - deg V',
   d (default) the smallest d >= 1 with 2d + deg V >= deg V'; one solve.
-- The V-s iteration (section 3) for --degree 4 or 6: from the quadratic V0
-  (A'P + PA = -I), shape q = V0; alternate
-    1. V fixed: gamma, lambda by (R1); V <- V / (0.99 gamma); the largest beta with
-       (1 - V) - s2 (beta - q) SOS, s2 SOS (bisection on beta);
-    2. lambda, s2 fixed: V of the degree (monomials 2 .. degree) with (R1) at
-       level 1, V - eps x'x SOS, -(V'_2 + eps x'x) SOS (V' negative definite
-       near 0), (1 - V) - s2 (beta - q) SOS, maximising beta;
-  until beta grows by less than 1e-3 (relative) or --iterations; the best
-  iterate's gamma re-optimised by (R1).
+- The V-s iteration (section 3) for --degree 4 or 6, in the s-form of
+  section 3: from the quadratic V0 (A'P + PA = -I), shape q = V0 (--shape);
+  alternate
+    1. V fixed: the largest gamma with -(V' + eps x'x) + s1 (V - gamma) SOS,
+       s1 = x'Sx SOS (bisection below the ray bound: V at the first zero of
+       V' along 100 random rays); V <- V / gamma; the largest beta with
+       (1 - V) - s2 (beta - q) SOS, s2 SOS (bisection); s1 again for V / 0.99
+       (certified at level 1 with room, so that step 2 can move);
+    2. s1, s2 fixed: V of the degree (monomials 2 .. degree) with
+       -(V' + eps x'x) + s1 (V - 1) SOS, V - eps x'x SOS and
+       (1 - V) - s2 (beta - q) SOS, maximising beta;
+  until beta grows by less than 1e-3 (relative) or --iterations (default 10);
+  the best iterate's gamma re-optimised by (R1) with d and d + 1 (the
+  larger; with d = 1, (R1) can be below the s-form's level 1 for V of degree
+  4 or 6).
 
 The Gram bases are complete (every monomial of the degrees, no Newton
 polytope); the coefficient matching is built from SymPy polynomials.
@@ -26,7 +32,7 @@ Parameters are not handled (no Putinar multipliers): exit 2.
 
 Usage: roa_peer.py FILE.json [--controller NAME.json] [--V EXPR] [--d D]
                    [--degree 2|4|6] [--iterations N] [--shape Q]
-prints one JSON line {"name", "n", "degree", "d", "gamma", "beta",
+prints one JSON line {"name", "n", "degree", "d", "gamma", "gamma_sform", "beta",
 "iterations", "solves", "V", "status", "import_s", "setup_s", "solve_s", "total_s"}.
 """
 import argparse, itertools, json, math, os, sys, time
@@ -325,23 +331,70 @@ def largest_beta(Vp, q, n, degV, X):
     return lo, slack if slack is not None else best
 
 
-def search_V(n, degV, lam, s2, q, X, F, d, V2dot):
-    """step 2: V (dict) and beta, or None."""
+def eps_sq(n):
+    return {tuple(2 if k == i else 0 for k in range(n)): EPS for i in range(n)}
+
+
+def sform(Vp, Vdp, n, gamma):
+    """-(V' + eps x'x) + s1 (V - gamma) SOS with s1 = x'Sx SOS: s1, or None."""
+    pr = Program()
+    b1, zero = monomials(n, 1, 1), tuple([0] * n)
+    S = pr.gram(b1)
+    top = max(deg(Vdp), deg(Vp) + 2)
+    pr.identity([(None, {m: -c for m, c in padd(Vdp, eps_sq(n)).items()})],
+                [(S, padd(Vp, {zero: -gamma})), (pr.gram(monomials(n, 1, top // 2)), {zero: -1.0})])
+    out = pr.solve({})
+    return None if out is None else gram_poly(b1, out[1][0])
+
+
+def peval(p, P):
+    E, c = np.array(list(p.keys())), np.array(list(p.values()))
+    return np.prod(P[:, None, :] ** E[None, :, :], axis=2) @ c
+
+
+def ray_bound(Vp, Vdp, n, rng):
+    """an upper bound on min{V : V' = 0, x != 0}: V at the first zero of V' along 100 random rays."""
+    U = rng.normal(size=(100, n))
+    U /= np.linalg.norm(U, axis=1)[:, None]
+    r = np.geomspace(1e-3, 1e2, 200)
+    P = (U[:, None, :] * r[None, :, None]).reshape(-1, n)
+    vd, v = peval(Vdp, P).reshape(100, 200), peval(Vp, P).reshape(100, 200)
+    hits = [v[k, np.argmax(vd[k] >= 0)] for k in range(100) if (vd[k] >= 0).any()]
+    return min(hits) if hits else 1e6
+
+
+def largest_gamma(Vp, Vdp, n, hi):
+    """the largest level of the s-form by bisection in (0, hi]: gamma, or None."""
+    lo, best = 0.0, None
+    for _ in range(40):
+        if best is not None and hi - lo <= 1e-3 * hi:
+            break
+        mid = (lo + hi) / 2
+        if sform(Vp, Vdp, n, mid) is None:
+            hi = mid
+        else:
+            lo, best = mid, mid
+        if hi < 1e-9:
+            break
+    return best
+
+
+def search_V(n, degV, s1, s2, q, X, F):
+    """step 2, s1 and s2 fixed: V of degree degV and beta, or None."""
     Vm = monomials(n, 2, degV)
     grads = [vdot(sp.Mul(*[x ** e for x, e in zip(X, m)]), X, F) for m in Vm]
     pr = Program()
     vs, beta = pr.free(len(Vm)), pr.free(1)[0]
-    N = norm_power(n, d)
     zero = tuple([0] * n)
-    one = {zero: 1.0}
-    r1_basis = r1_shape(n, degV, max(deg(gr) for gr in grads), d)[1]
-    terms = [(v, padd(pmul(N, {m: 1.0}), pmul(lam, gr))) for v, m, gr in zip(vs, Vm, grads)]
-    pr.identity(terms + [(None, {m: -c for m, c in N.items()})], [(pr.gram(r1_basis), {zero: -1.0})])
-    eps_sq = {tuple(2 if k == i else 0 for k in range(n)): EPS for i in range(n)}
-    pr.identity([(v, {m: 1.0}) for v, m in zip(vs, Vm)] + [(None, {m: -c for m, c in eps_sq.items()})],
+    one, eps = {zero: 1.0}, eps_sq(n)
+    top = max(max(deg(g) for g in grads), degV + 2)
+    # -(grad V . F + eps x'x) + s1 (V - 1) SOS
+    pr.identity([(v, padd(pmul(s1, {m: 1.0}), g, -1.0)) for v, m, g in zip(vs, Vm, grads)] +
+                [(None, padd({m: -c for m, c in eps.items()}, s1, -1.0))], [(pr.gram(monomials(n, 1, top // 2)), {zero: -1.0})])
+    # V - eps x'x SOS
+    pr.identity([(v, {m: 1.0}) for v, m in zip(vs, Vm)] + [(None, {m: -c for m, c in eps.items()})],
                 [(pr.gram(monomials(n, 1, degV // 2)), {zero: -1.0})])
-    quad = [(v, {mm: -c for mm, c in V2dot[m].items()}) for v, m in zip(vs, Vm) if sum(m) == 2]
-    pr.identity(quad + [(None, {m: -c for m, c in eps_sq.items()})], [(pr.gram(monomials(n, 1, 1)), {zero: -1.0})])
+    # (1 - V) - s2 (beta - q) SOS
     pr.identity([(None, padd(one, pmul(s2, q)))] + [(v, {m: -1.0}) for v, m in zip(vs, Vm)] +
                 [(beta, {m: -c for m, c in s2.items()})], [(pr.gram(monomials(n, 0, degV // 2)), {zero: -1.0})])
     out = pr.solve({beta: -1.0})
@@ -355,37 +408,39 @@ def to_expr(p, X):
     return sum(sp.Float(c, 12) * sp.Mul(*[x ** e for x, e in zip(X, m)]) for m, c in sorted(p.items()) if abs(c) > 1e-12)
 
 
-def iterate(X, F, V0, q, degree, iterations, d):
-    n = len(X)
-    V2dot = {}
-    for m in monomials(n, 2, 2):  # the quadratic part of (grad m) . F: V'_2 for V's quadratic coefficients
-        V2dot[m] = {mm: c for mm, c in vdot(sp.Mul(*[x ** e for x, e in zip(X, m)]), X, F).items() if sum(mm) == 2}
+def debug(text):
+    if os.environ.get("ROA_PEER_DEBUG"):
+        print(text, file=sys.stderr)
+
+
+def iterate(X, F, V0, q, degree, iterations):
+    """the best iterate (V at level 1 of the s-form, beta), the iterations run."""
+    n, rng = len(X), np.random.default_rng(1)
     Vp, best, prev, its = pdict(V0, X), None, None, 0
     for its in range(1, iterations + 1):
         Vdp = vdot(to_expr(Vp, X), X, F)
-        dd = d or default_d(deg(Vp), deg(Vdp))
-        r = level(Vp, Vdp, n, dd)
-        if r is None or r[0] <= 0:
+        gamma = largest_gamma(Vp, Vdp, n, ray_bound(Vp, Vdp, n, rng))
+        if gamma is None:
             break
-        gamma, lam = r
-        Vp = {m: c / (BACKOFF * gamma) for m, c in Vp.items()}  # (R1) holds at level 1 with room: step 2 can move
+        Vp = {m: c / gamma for m, c in Vp.items()}
         b = largest_beta(Vp, q, n, degree, X)
         if b is None:
             break
         beta, s2 = b
-        if os.environ.get("ROA_PEER_DEBUG"):
-            print(f"iteration {its}: gamma {gamma:.6g}, beta {beta:.6g}", file=sys.stderr)
+        debug(f"iteration {its}: gamma {gamma:.6g}, beta {beta:.6g}")
         if best is None or beta > best[1]:
             best = (Vp, beta)
         if prev is not None and beta < prev * (1 + 1e-3):
             break
         prev = beta
-        step = search_V(n, degree, lam, s2, q, X, F, dd, V2dot)
+        Vb = {m: c / BACKOFF for m, c in Vp.items()}  # certified at level 1 / 0.99: s1 at level 1 has room
+        s1 = sform(Vb, vdot(to_expr(Vb, X), X, F), n, 1.0)
+        step = None if s1 is None else search_V(n, degree, s1, s2, q, X, F)
         if step is None:
             break
-        if os.environ.get("ROA_PEER_DEBUG"):
-            print(f"  step 2: beta {step[1]:.6g}", file=sys.stderr)
-        Vp = {m: c for m, c in step[0].items() if abs(c) > 1e-9}
+        debug(f"  step 2: beta {step[1]:.6g}")
+        big = max(abs(c) for c in step[0].values())
+        Vp = {m: c for m, c in step[0].items() if abs(c) > 1e-7 * big}  # the solver's zeros
     return best, its
 
 
@@ -415,16 +470,17 @@ def main():
             out["status"] = "no level found"
     else:
         q = pdict(sp.sympify(a.shape.replace("^", "**"), locals={str(x): x for x in X}) if a.shape else V0, X)
-        best, its = iterate(X, F, V0, q, a.degree, a.iterations, a.d)
+        best, its = iterate(X, F, V0, q, a.degree, a.iterations)
         out["iterations"] = its
         if best is None:
             out.update({"status": "the iteration found no certified V", "gamma": None, "d": a.d})
         else:
-            Vp, beta = best
+            Vp, beta = best  # V at level 1 of the s-form; its gamma re-optimised by (R1), d and d + 1
             Vdp = vdot(to_expr(Vp, X), X, F)
             d = a.d or default_d(deg(Vp), deg(Vdp))
-            r = level(Vp, Vdp, n, d)
-            out.update({"d": d, "gamma": r[0] if r else None, "beta": beta,
+            r = [(g[0], dd) for dd in (d, d + 1) for g in [level(Vp, Vdp, n, dd)] if g]
+            g, d = max(r) if r else (None, d)
+            out.update({"d": d, "gamma": g, "gamma_sform": 1.0, "beta": beta,
                         "V": str(to_expr(Vp, X)).replace("**", "^")})
     t2 = time.time()
     out.update({"solves": clock["solves"], "import_s": t_import, "setup_s": t1 - t0 + (t2 - t1 - clock["solve"]),
