@@ -265,7 +265,7 @@ add_test(NAME state COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/state.sh $<TARGET_FILE:t
 # tfsim state --roa: hand-made region-of-attraction certificates (gamma below
 # the best level along rays: every sample inside converges; too large for Van
 # der Pol: exit 1 naming the failure), a V(x, p) over a box, the curve
-# {V = gamma}, bad input.
+# {V = gamma}, examples/roa, the SymPy + cvxopt peer's gamma, bad input.
 add_test(NAME roa_state COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roa_state.sh $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
 # Sharded sweeps (issue 16 part 2, docs/scale-out.md): the three sweeps
 # unsharded and as 4 shards through GNU parallel, merged: the same bytes;

@@ -5,7 +5,9 @@
 # a gamma too large for Van der Pol in reversed time (its set reaches beyond
 # the unstable limit cycle): samples inside diverge, exit 1 naming the failure;
 # a V that depends on a parameter of the box; the curve {V = gamma} of the
-# figures; bad input (exit 2, one line, nothing written).
+# figures; the examples three_state and x1x2_box; the peer of bench/roa.sh
+# ((R1), gamma against the ray minimum); bad input (exit 2, one line,
+# nothing written).
 set -u
 tfsim=$1; src=$2
 py=/usr/bin/python3
@@ -108,6 +110,21 @@ roa "$tmp/px_bad.roa.json" "p*(x1^2 + x2^2)/2" "3" '"p"'
   --quiet --no-plots >/dev/null 2>&1
 [ $? -eq 1 ] && q "$tmp/p2/summary.json" "r['basins'][0]['inside_not_converged'] > 0" \
   && ok "parameter box, gamma = 3: samples inside diverge for p = 1, exit 1" || bad "parameter box, wrong gamma"
+
+# the examples of examples/roa: the 3-state chain with its Lyapunov-equation V below the peer's level 1.7737,
+# the parameter box with V = x'x below the best level 16/(3 sqrt 3 p) of its worst p = 2
+ex=$src/examples/roa
+printf '{"kind": "region_of_attraction", "states": ["x1", "x2", "x3"], "parameters": [], "V": "%s", "gamma": "177/100"}\n' \
+  "3/4*x1^2 + 1/2*x1*x2 - 1/2*x1*x3 + 3/4*x2^2 + 1/2*x2*x3 + 3/4*x3^2" >"$tmp/three.roa.json"
+"$tfsim" state "$ex/three_state.json" --basin x1=-3:3,x2=-3:3,x3=-3:3 --samples 2000 --bound 100 --roa "$tmp/three.roa.json" \
+  --out "$tmp/t3" --quiet --no-plots >"$tmp/t3.txt" 2>&1 \
+  && q "$tmp/t3/summary.json" "r['held'] and r['basins'][0]['inside'] > 100" \
+  && ok "three_state: every sample inside V < 177/100 converges" || bad "three_state: $(cat "$tmp/t3.txt")"
+roa "$tmp/box.roa.json" "x1^2 + x2^2" "3/2" '"p"'
+"$tfsim" state "$ex/x1x2_box.json" --basin x1=-3:3,x2=-3:3 --samples 1000 --roa "$tmp/box.roa.json" --out "$tmp/xb" \
+  --quiet --no-plots >"$tmp/xb.txt" 2>&1 \
+  && q "$tmp/xb/summary.json" "r['held'] and len(r['basins']) == 3 and min(b['inside'] for b in r['basins']) > 100" \
+  && ok "x1x2_box: every sample inside x'x < 3/2 converges for p = 1, 1.5, 2" || bad "x1x2_box: $(cat "$tmp/xb.txt")"
 
 # the SymPy + cvxopt peer of bench/roa.sh, (R1) with V fixed: gamma within 1e-3 of the ray minimum, not above it
 peer() {  # PROBLEM RAYMIN [ARGS]: the peer's gamma against RAYMIN
