@@ -135,6 +135,7 @@ std::string roa_report(const Study& st) {
                       b.p.empty() ? "" : "**" + point(param_names(sys), b.p) + "**: ", c.inside,
                       b.result.samples.size(), c.inside_converged, c.failed.empty() ? "" : " (**FAILED**)",
                       c.inside_converged, c.converged, std::isnan(cov) ? "-" : fmt::format("{:.2f} %", 100 * cov));
+    if (c.failed.size() > kListed) md += fmt::format("The first {} of the {} that did not converge:\n\n", kListed, c.failed.size());
     for (std::size_t k = 0; k < c.failed.size() && k < kListed; ++k) {
       const BasinSample& s = b.result.samples[static_cast<std::size_t>(c.failed[k])];
       md += fmt::format("- sample {} inside Omega: {} ({})\n", c.failed[k], outcome_name(s.stats.outcome),
