@@ -89,6 +89,17 @@ rc=$?
   && q "$tmp/w/summary.json" "not r['held'] and r['basins'][0]['inside_not_converged'] > 100 and r['basins'][0]['failures'][0]['outcome'] == 'diverged' and len(r['basins'][0]['failures']) == 10" \
   && grep -q "FAILED" "$tmp/w/report.md" \
   && ok "vdp, gamma = 10 too large: samples inside diverge, exit 1 naming the failure" || bad "vdp wrong gamma: rc $rc, $(cat "$tmp/w.txt")"
+# a V whose {V < 1} has two components, around 0 and around (3, 0) beyond the limit cycle: the certificate covers
+# the one around 0 (the segment from 0 to x(0) inside), so (3, 0.1), which diverges, is not inside; nor is its curve drawn
+roa "$tmp/two.roa.json" "(x1^2 + x2^2)*((x1 - 3)^2 + x2^2)" "1"
+"$tfsim" state "$tmp/vdp.json" --basin x1=-4:4,x2=-4:4 --samples 4000 --t-end 30 --bound 100 --roa "$tmp/two.roa.json" \
+  --out "$tmp/two" --quiet >"$tmp/two.txt" 2>&1 \
+  && q "$tmp/two/summary.json" "r['held'] and r['basins'][0]['inside'] > 10" \
+  && $py -c "import sys; rows = [l.split(',') for l in open('$tmp/two/roa_basin_01.csv').read().split('\n')[1:] if l]; sys.exit(0 if rows and max(float(a) for a, b in rows) < 0.5 else 1)" \
+  && "$tfsim" state "$tmp/vdp.json" --x0 "3,0.1;0.1,0.1" --t-end 30 --bound 100 --roa "$tmp/two.roa.json" --out "$tmp/two2" --quiet \
+  && q "$tmp/two2/summary.json" "[(x['inside'], x['converged']) for x in r['runs']] == [(False, False), (True, True)]" \
+  && ok "two components of {V < 1}: only the one around 0 counts and is drawn; (3, 0.1) diverges outside it" \
+  || bad "two components: $(cat "$tmp/two.txt")"
 # a run from --x0 inside the wrong set that diverges is a failure too
 "$tfsim" state "$tmp/vdp.json" --x0 2.3,0 --t-end 30 --bound 100 --roa "$tmp/vdp_bad.roa.json" --out "$tmp/w2" --quiet >/dev/null 2>&1
 [ $? -eq 1 ] && q "$tmp/w2/summary.json" "r['runs'] == [{'id': 'run_01', 'inside': True, 'converged': False}]" \

@@ -73,7 +73,7 @@ std::string phase(const Study& st, std::vector<std::string>& figs) {
 // With --roa: the certified set's boundary {V = gamma} (its data file written by write_study).
 std::string roa_plot(const Study& st, const std::string& csv) {
   if (!st.roa) return "";
-  return fmt::format(", '{}' using 1:2 with lines lw 3 lc rgb '#0072b2' title 'boundary of the certified set V < {}'", csv,
+  return fmt::format(", '{}' using 1:2 with lines lw 3 lc rgb '#0072b2' title 'certified: the component of V < {} around 0'", csv,
                      st.roa->gamma_text);
 }
 

@@ -1,5 +1,7 @@
 #include "state/roa.hpp"
 
+#include "sim/poly.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -22,10 +24,49 @@ double RoaSet::value(const double* x, const double* p, double* bound) const {
   return v;
 }
 
-bool RoaSet::inside(const double* x, const double* p) const {
+// The homogeneous parts of V in x at (x, p): V(t x, p) = sum_k h[k] t^k; abs_sum and deg as in value().
+std::vector<double> RoaSet::along_ray(const double* x, const double* p, double& err) const {
+  std::vector<double> h;
+  double abs_sum = 0;
+  int deg = 0;
+  for (const RoaTerm& t : V) {
+    double m = t.c;
+    int dx = 0, d = 0;
+    for (std::size_t k = 0; k < t.e.size(); ++k)
+      for (int r = 0; r < t.e[k]; ++r, ++d) {
+        const bool state = static_cast<int>(k) < n;
+        m *= state ? x[k] : p[k - static_cast<std::size_t>(n)];
+        dx += state;
+      }
+    if (h.size() <= static_cast<std::size_t>(dx)) h.resize(static_cast<std::size_t>(dx) + 1, 0.0);
+    h[static_cast<std::size_t>(dx)] += m, abs_sum += std::fabs(m), deg = std::max(deg, d);
+  }
+  // For t in [0, 1] every term of V(t x, p) is at most |term| in size: the bound of value() holds on the segment.
+  err = (deg + static_cast<double>(V.size()) + 3) * std::numeric_limits<double>::epsilon() * abs_sum;
+  return h;
+}
+
+// The certificate covers the connected component of {V < gamma} that holds the origin
+// (spec region-of-attraction.md section 2); x is in it when the segment from 0 to x is
+// in {V < gamma}: max over t in [0, 1] of V(t x, p), at t = 0, 1 and at the critical
+// points of the polynomial in t (the real parts of every root of its derivative, which
+// can only raise the maximum), plus the rounding bound, is below gamma.
+bool RoaSet::inside(const double* x, const double* p, double t_max) const {
   double err = 0;
-  const double v = value(x, p, &err);
-  return v + err < gamma;
+  const std::vector<double> h = along_ray(x, p, err);
+  auto at = [&](double t) {
+    double v = 0;
+    for (std::size_t k = h.size(); k-- > 0;) v = v * t + h[k];
+    return v;
+  };
+  double vmax = std::max(at(0), at(t_max));
+  Poly dp;  // d/dt, highest power first, leading zeros dropped
+  for (std::size_t k = h.size(); k-- > 1;)
+    if (!dp.empty() || h[k] != 0) dp.push_back(static_cast<double>(k) * h[k]);
+  if (dp.size() > 1)
+    for (const auto& r : poly_roots(dp))
+      if (r.real() > 0 && r.real() < t_max) vmax = std::max(vmax, at(r.real()));
+  return vmax + err < gamma;
 }
 
 double RoaCount::coverage() const {
@@ -74,7 +115,11 @@ std::string roa_curve(const RoaSet& set, const std::vector<std::string>& names, 
       f[static_cast<std::size_t>(a * N + b)] = set.value(x.data(), p.data()) - set.gamma;
     }
   std::string out = names[static_cast<std::size_t>(i)] + "," + names[static_cast<std::size_t>(j)] + "\n";
-  auto segment = [&](Pt u, Pt v) { out += fmt::format("{},{}\n{},{}\n\n", u.a, u.b, v.a, v.b); };
+  // A segment of the boundary of the component around 0: its midpoint m has [0, 0.98 m] inside.
+  auto segment = [&](Pt u, Pt v) {
+    x[static_cast<std::size_t>(i)] = (u.a + v.a) / 2, x[static_cast<std::size_t>(j)] = (u.b + v.b) / 2;
+    if (set.inside(x.data(), p.data(), 0.98)) out += fmt::format("{},{}\n{},{}\n\n", u.a, u.b, v.a, v.b);
+  };
   for (int a = 0; a < cells; ++a)
     for (int b = 0; b < cells; ++b) {
       const Pt c[4] = {at(a, b), at(a + 1, b), at(a + 1, b + 1), at(a, b + 1)};

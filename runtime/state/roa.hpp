@@ -1,5 +1,6 @@
 // A certified region of attraction beside the simulation (spec
 // region-of-attraction.md section 5): the set Omega_gamma = {x : V(x, p) < gamma}
+// (its connected component around 0)
 // of a certificate NAME.roa.json (section 4), which samples fall inside it,
 // whether every one of those converged (they must: a certified set is an inner
 // estimate), how much of the sampled basin it covers, and the curve
@@ -26,8 +27,13 @@ struct RoaSet {
 
   // V(x, p) in doubles; `bound` (optional) receives a bound on its rounding error.
   double value(const double* x, const double* p, double* bound = nullptr) const;
-  // V(x, p) < gamma, even with the rounding of V's evaluation against it.
-  bool inside(const double* x, const double* p) const;
+  // x is in the set the certificate covers, the connected component of {V < gamma}
+  // that holds 0: the segment from 0 to x lies in {V < gamma}, even with the
+  // rounding of V's evaluation against it (for a star-shaped set: x in the set).
+  // t_max < 1: the segment from 0 to t_max x.
+  bool inside(const double* x, const double* p, double t_max = 1) const;
+  // V(t x, p) = sum_k h_k t^k: the h_k at (x, p), and a bound on the rounding error on t in [0, 1].
+  std::vector<double> along_ray(const double* x, const double* p, double& err) const;
 };
 
 // What a basin (one parameter value) says of the certified set.
@@ -40,8 +46,9 @@ struct RoaCount {
 
 RoaCount roa_count(const RoaSet& set, const BasinResult& basin, const std::vector<double>& p);
 
-// The curve {V = gamma} in the plane of states (i, j) through `base`, over
-// [lo_i, hi_i] x [lo_j, hi_j]: marching squares on a cells x cells grid,
+// The boundary of the certified set (the part of {V = gamma} whose points x
+// have the segment [0, 0.98 x] inside) in the plane of states (i, j) through
+// `base`, over [lo_i, hi_i] x [lo_j, hi_j]: marching squares on a cells x cells grid,
 // each segment two "xi,xj" lines and a blank line (gnuplot's data blocks),
 // after a header line "NAME_i,NAME_j".
 std::string roa_curve(const RoaSet& set, const std::vector<std::string>& names, const std::vector<double>& base,
