@@ -114,9 +114,11 @@ ordered_json roa_summary(const Study& st) {
 std::string roa_report(const Study& st) {
   const System& sys = *st.system;
   const RoaSet& set = *st.roa;
-  std::string md = fmt::format("## Certified region of attraction\n\nFrom `{}`: Omega = {{V < gamma}} with V = `{}`, "
-                               "gamma = {}. Every trajectory that starts in Omega converges (the certificate); a "
-                               "sample inside that does not is a failure of the certificate or of the simulation.\n\n",
+  std::string md = fmt::format("## Certified region of attraction\n\nFrom `{}`: Omega = the component around 0 of "
+                               "{{V < gamma}} with V = `{}`, gamma = {}. Every trajectory that starts in Omega converges "
+                               "(the certificate); a sample counts as inside when the segment from 0 to it lies in "
+                               "{{V < gamma}}, and one inside that does not converge is a failure of the certificate "
+                               "or of the simulation.\n\n",
                                set.file, set.V_text, set.gamma_text);
   for (const auto& r : st.runs)
     if (run_inside(st, r))
