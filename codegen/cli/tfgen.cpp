@@ -8,6 +8,7 @@
 // both; every check runs before anything is generated or written.
 #include "convex/convex.hpp"  // tfgen lmi | sos | analyze (codegen/convex)
 #include "strict/cli.hpp"     // tfgen strict (codegen/strict)
+#include "roa/roa.hpp"        // tfgen roa (codegen/roa)
 #include "tf/generate.hpp"
 #include "tf/layout.hpp"
 #include "tf/sensitivity.hpp"
@@ -38,7 +39,8 @@ constexpr const char* kDescription =
     "  tfgen --n 3 --rho 3 --known a0=0 --name plant_ctl --lang c --scalar float --step rk4\n"
     "  # writes plant_ctl.h, plant_ctl_step.h (one call per control period) and plant_ctl.json\n\n"
     "Subcommands: tfgen lmi|sos|analyze FILE (convex synthesis, docs/convex.md),\n"
-    "tfgen strict FILE (nonlinear plants in strict-feedback form, docs/strict-feedback.md);\n"
+    "tfgen strict FILE (nonlinear plants in strict-feedback form, docs/strict-feedback.md),\n"
+    "tfgen roa FILE (certified regions of attraction, docs/roa.md);\n"
     "each has --help.\n";
 
 using tfgen::SpecError;  // every bad input is a SpecError with a one-line message
@@ -360,6 +362,7 @@ int run(const CLI::App& app, const Args& a) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "strict") return tfgen::strict::main(argc, argv);
+  if (argc > 1 && std::string(argv[1]) == "roa") return tfgen::roa::main(argc, argv);
   if (argc > 1 && (std::string(argv[1]) == "lmi" || std::string(argv[1]) == "sos" || std::string(argv[1]) == "analyze"))
     return tfgen::convex::main(argc, argv);
   CLI::App app{kDescription, "tfgen"};

@@ -152,7 +152,7 @@ std::vector<std::string> Problem::xp_names() const {
 }
 
 Problem parse_problem(const ordered_json& j) {
-  check_keys(j, "", {"name", "states", "inputs", "parameters", "f", "g", "h", "density", "lmi", "simulate"});
+  check_keys(j, "", {"name", "states", "inputs", "parameters", "f", "g", "h", "density", "lmi", "simulate", "roa"});  // roa: read by tfgen roa
   Problem pr;
   pr.raw = j;
   pr.name = controller_name(j);
