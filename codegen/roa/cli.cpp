@@ -25,7 +25,7 @@ namespace {
 
 struct Args {
   std::string file, out = ".", V, u, controller, certificate, shape;
-  int d = 0, degree = 2, iterations = 10;
+  int d = 0, degree = 0, iterations = 10;  // degree 0: V fixed
   convex::VariantArgs variant;
 };
 
@@ -50,9 +50,9 @@ void apply_section(const convex::Problem& pr, const CLI::App& app, Args& a) {
 
 void check_numbers(const Args& a) {
   if (a.d < 0 || a.d > 10) throw InputError("--d: must be 1..10");
-  if (a.degree != 2 && a.degree != 4 && a.degree != 6) throw InputError("--degree: must be 2, 4 or 6");
+  if (a.degree != 0 && a.degree != 2 && a.degree != 4 && a.degree != 6) throw InputError("--degree: must be 2, 4 or 6");
   if (a.iterations < 1 || a.iterations > 100) throw InputError("--iterations: must be 1..100");
-  if (a.degree > 2 && !a.V.empty()) throw InputError("--V and --degree: a given V is fixed, --degree searches one (give one)");
+  if (a.degree && !a.V.empty()) throw InputError("--V and --degree: a given V is fixed, --degree searches one (give one)");
 }
 
 std::string semi_axes_text(const SetSize& s) {
@@ -78,7 +78,7 @@ int run(const convex::Problem& pr, Args& a, const std::string& command) {
   const std::string key = a.V.empty() ? "f" : "--V";
   GiNaC::ex V = a.V.empty() ? default_V(cl) : parse_V(cl, a.V, "--V");
   std::string how = a.V.empty() ? "V = x'Px with A'P + PA = -I (the linearisation)" : "V given";
-  if (a.degree > 2) {
+  if (a.degree) {
     const Search s = search_V(cl, V, a.degree, a.iterations, a.d, a.shape);
     V = s.V;
     how = s.how;
@@ -136,7 +136,7 @@ int run_roa(int argc, char** argv) {
   app.add_option("--d", a.d, "the power of x'x in (R1) (default: the smallest that matches the degrees)");
   app.add_option("--u", a.u, "the controller as expressions \"u=EXPR[;u2=EXPR]\" (a problem with inputs)");
   app.add_option("--controller", a.controller, "a tfgen lmi|sos header: u from its manifest NAME.json (exact coefficients)");
-  app.add_option("--degree", a.degree, "search V of degree 2, 4 or 6 by the V-s iteration (default 2: V fixed)");
+  app.add_option("--degree", a.degree, "search V of degree 2, 4 or 6 by the V-s iteration (default: V fixed)");
   app.add_option("--iterations", a.iterations, "at most this many V-s iterations (default 10)");
   app.add_option("--shape", a.shape, "the shape function q of the V-s iteration (default: the quadratic V of the linearisation)");
   app.add_option("--certificate", a.certificate, "re-check a NAME.roa.json without the solver (with FILE: and that F is its closed loop)");
@@ -147,7 +147,8 @@ int run_roa(int argc, char** argv) {
   const Variant variant = convex::variant_of(app, a.variant);
   (void)variant;
   if (!a.certificate.empty()) {
-    for (const char* o : {"--out", "--V", "--d", "--u", "--controller", "--degree", "--iterations", "--shape"})
+    for (const char* o : {"--iterations", "--shape"}) cli::needs(app, o, a.certificate.empty() && (a.degree || app.count("--degree")), "--degree");
+  for (const char* o : {"--out", "--V", "--d", "--u", "--controller", "--degree", "--iterations", "--shape"})
       cli::needs(app, o, false, "a synthesis, not --certificate");
     if (so->count()) throw InputError("--solver-seconds: has no effect with --certificate (the check runs no solver)");
     convex::refuse_variant(app, "--certificate");

@@ -1,11 +1,145 @@
+// The V-s iteration of spec section 3, with the equality form of (R1) for
+// both inclusions (lambda, mu free polynomials):
+//   (a) V fixed: gamma and lambda by (R1); V <- V / gamma (lambda still holds);
+//       beta and mu by (x'x)^k (q - beta) - mu (1 - V) SOS, so {q < beta} in {V < 1};
+//   (b) lambda, mu fixed: V of the given degree and beta by
+//       (x'x)^d (V - 1) + lambda V' SOS, (x'x)^k (q - beta) - mu (1 - V) SOS,
+//       V - eps x'x SOS, -(quadratic part of V') - eps x'x SOS; max beta.
+// Each round keeps the previous V feasible, so beta does not decrease.
 #include "roa/iterate.hpp"
+
+#include "roa/level.hpp"
 
 #include "emit/numbers.hpp"
 
-namespace tfgen::roa {
+#include <cln/real.h>
+#include <fmt/format.h>
 
-Search search_V(const ClosedLoop&, const GiNaC::ex&, int, int, int, const std::string&) {
-  throw InputError("--degree: the V-s iteration is not available yet");
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace tfgen::roa {
+namespace {
+
+constexpr double kEps = 1e-3;  // V - eps x'x and -V'_2 - eps x'x SOS (V is scaled to level 1)
+
+struct Ctx {
+  const ClosedLoop& cl;
+  Symbols x, xp;
+  GiNaC::ex q;
+  int degree, d, k;
+  std::vector<Mono> mv;  // the monomials of V (x-degree 2 .. degree)
+  std::vector<Multiplier> mult1, mult4;
+};
+
+GiNaC::ex from_doubles(const Ctx& c, const std::vector<Mono>& ms, const std::vector<double>& v, std::size_t off) {
+  GiNaC::ex e = 0;
+  for (std::size_t j = 0; j < ms.size(); ++j) e += GiNaC::numeric(round_sig(v[off + j], 12)) * convex::mono_ex(ms[j], c.xp);
+  return e;
+}
+
+Terms T(const Ctx& c, const GiNaC::ex& e) { return convex::terms_of(e, c.xp); }
+
+// (a): beta and mu for V fixed; mu of degree 2k + 2 - deg V.
+bool beta_step(const Ctx& c, const GiNaC::ex& V, double& beta, GiNaC::ex& mu) {
+  // mu without constant or linear terms: no square of the basis (monomials with a state) makes them
+  const auto mmu = convex::monomials(static_cast<int>(c.xp.size()), 2, std::max(2, 2 * c.k + 2 - c.degree));
+  const GiNaC::ex sk = norm_power(c.x, c.k);
+  SosCon con{"beta step", {T(c, sk * c.q), {}}, {}, {}};
+  con.p.c[0] = T(c, -sk);
+  for (std::size_t j = 0; j < mmu.size(); ++j) con.p.c[j + 1] = T(c, -convex::mono_ex(mmu[j], c.xp) * (1 - V));
+  con.basis = basis_for(con.p, {}, c.cl.pr.n());
+  Program p;
+  p.vars = mmu.size() + 1;
+  p.objective[0] = 1;
+  p.cons.push_back(con);
+  const Solution s = solve(p);
+  if (!s.ok()) return false;
+  beta = s.v[0];
+  mu = from_doubles(c, mmu, s.v, 1);
+  return beta > 0;
+}
+
+// (b): V and beta for lambda, mu fixed.
+bool v_step(const Ctx& c, const GiNaC::ex& lambda, const GiNaC::ex& mu, GiNaC::ex& V, double& beta) {
+  const GiNaC::ex sd = norm_power(c.x, c.d), sk = norm_power(c.x, c.k), xx = norm_power(c.x, 1);
+  SosCon c1{"(R1) at level 1", {T(c, -sd), {}}, {}, c.mult1}, c2{"beta", {T(c, sk * c.q - mu), {}}, {}, {}},
+      c3{"V - eps x'x", {T(c, -kEps * xx), {}}, {}, {}}, c4{"-V'_2 - eps x'x", {T(c, -kEps * xx), {}}, {}, c.mult4};
+  c2.p.c[0] = T(c, -sk);
+  for (std::size_t j = 0; j < c.mv.size(); ++j) {
+    const GiNaC::ex m = convex::mono_ex(c.mv[j], c.xp), md = vdot(m, c.cl.F, c.x);
+    c1.p.c[j + 1] = T(c, sd * m + lambda * md);
+    c2.p.c[j + 1] = T(c, mu * m);
+    c3.p.c[j + 1] = T(c, m);
+    c4.p.c[j + 1] = T(c, -homogeneous_part(md, c.x, 2));
+  }
+  Program p;
+  p.vars = c.mv.size() + 1;
+  p.objective[0] = 1;
+  for (SosCon* con : {&c1, &c2, &c3, &c4}) con->basis = basis_for(con->p, con->mult, c.cl.pr.n()), p.cons.push_back(*con);
+  const Solution s = solve(p);
+  if (!s.ok() || !(s.v[0] > 0)) return false;
+  beta = s.v[0];
+  V = from_doubles(c, c.mv, s.v, 1);
+  return true;
+}
+
+// V rounded to 8 significant digits, tiny terms dropped: what is certified.
+GiNaC::ex rounded(const Ctx& c, const GiNaC::ex& V) {
+  const Terms t = T(c, V);
+  double mx = 0;
+  for (const auto& [m, v] : t) mx = std::max(mx, std::abs(cln::double_approx(v)));
+  GiNaC::ex out = 0;
+  for (const auto& [m, v] : t)
+    if (std::abs(cln::double_approx(v)) > 1e-6 * mx) out += GiNaC::numeric(round_sig(cln::double_approx(v), 8)) * convex::mono_ex(m, c.xp);
+  return out;
+}
+
+}  // namespace
+
+Search search_V(const ClosedLoop& cl, const GiNaC::ex& V0, int degree, int iterations, int d, const std::string& shape) {
+  Ctx c{cl, cl.x(), cl.xp(), shape.empty() ? V0 : parse_V(cl, shape, "--shape"), degree, 0, degree / 2 + 1, {}, {}, {}};
+  if (!quadratic_matrix(c.q, c.x, cl.pr.p).size() || !convex::ldl_definiteness(quadratic_matrix(c.q, c.x, cl.pr.p)).pd)
+    throw InputError("--shape: q must be a positive-definite quadratic form in the states");
+  for (const auto& m : convex::monomials(static_cast<int>(c.xp.size()), 2, degree))
+    if (std::all_of(m.begin() + static_cast<long>(cl.pr.n()), m.end(), [](int e) { return e == 0; })) c.mv.push_back(m);
+  GiNaC::ex Vt = 0;  // a template V of the degree: the degrees of (R1)
+  for (const auto& m : c.mv) Vt += convex::mono_ex(m, c.xp);
+  c.d = d ? d : default_d(cl, Vt);
+  c.mult1 = box_multipliers(cl.pr, 2 * c.d + degree);
+  c.mult4 = box_multipliers(cl.pr, 3);
+  Search out;
+  GiNaC::ex V = V0;
+  double best = -1, last = -1;
+  int rounds = 0;
+  for (int it = 0; it < iterations; ++it) {
+    const LevelOpt L = optimise_level(cl, V, it == 0 ? default_d(cl, V) : c.d);
+    if (!L.ok || !(L.gamma > 0)) break;
+    V = GiNaC::expand(V / GiNaC::numeric(round_sig(L.gamma, 12)));
+    GiNaC::ex lambda = 0;
+    const auto lm = lambda_monomials(cl, V, it == 0 ? default_d(cl, V) : c.d);
+    for (std::size_t j = 0; j < lm.size(); ++j) lambda += GiNaC::numeric(round_sig(L.lambda[j], 12)) * convex::mono_ex(lm[j], c.xp);
+    double beta = 0;
+    GiNaC::ex mu;
+    if (!beta_step(c, V, beta, mu)) break;
+    ++rounds;
+    std::printf("V-s iteration %d: beta = %.6g (degree %d)\n", it + 1, beta, high_degree(V, c.x));
+    if (beta > best) best = beta, out.V = rounded(c, V), out.beta.push_back(beta);
+    if (last > 0 && beta < last * (1 + 1e-3)) break;
+    last = beta;
+    if (it == 0 && degree > 2) {  // the first (R1) has V0's degrees: lambda padded with zeros is valid for d
+      const int d0 = default_d(cl, V);
+      if (d0 != c.d) lambda = GiNaC::expand(lambda * norm_power(c.x, c.d - d0));
+    }
+    GiNaC::ex Vn;
+    double bn = 0;
+    if (!v_step(c, lambda, mu, Vn, bn)) break;
+    V = Vn;
+  }
+  if (best <= 0) throw NotEstablished("the V-s iteration found no iterate (the first (R1) or beta step was not solved)");
+  out.how = fmt::format("V-s iteration: degree {}, {} round(s), beta {:.6g}", degree, rounds, best);
+  return out;
 }
 
 }  // namespace tfgen::roa

@@ -10,7 +10,8 @@ namespace tfgen::roa {
 
 struct Search {
   GiNaC::ex V;       // the best iterate (rational coefficients), scaled to level about 1
-  std::string how;   // "V-s iteration: degree 4, 6 iterations, beta 0.8 -> 1.3"
+  std::string how;   // "V-s iteration: degree 4, 6 round(s), beta 1.3"
+  std::vector<double> beta;  // the improving betas
 };
 
 // From V0 (quadratic, positive definite), at most `iterations` rounds; every

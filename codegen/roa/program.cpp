@@ -5,6 +5,9 @@
 #include <cln/real.h>
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace tfgen::roa {
 namespace {
 
@@ -47,7 +50,10 @@ Matrix dense(const std::vector<double>& X, std::size_t n, double t) {
 }
 
 // The equations of one constraint: p(v) = z^T Q z + sum_j s_j c_j (+ t terms).
-void constraint_rows(const SosCon& c, int block, const Layout& L, bool margin, convex::Sdp& sdp) {
+// A row no square, multiplier or variable enters must have a zero right-hand
+// side (up to 1e-9 of the largest: the rounding of fixed data); else the
+// program is infeasible as written (`impossible`).
+void constraint_rows(const SosCon& c, int block, const Layout& L, bool margin, convex::Sdp& sdp, bool& impossible) {
   Rows rows;
   for (const auto& [m, v] : c.p.c0) rows[m];
   for (const auto& [k, t] : c.p.c)
@@ -57,9 +63,16 @@ void constraint_rows(const SosCon& c, int block, const Layout& L, bool margin, c
     }
   gram_rows(rows, c.basis, block, margin, L.t_idx);
   multiplier_rows(rows, c.mult, block + 1, margin, L.t_idx);
+  double big = 0;
+  for (const auto& [m, v] : c.p.c0) big = std::max(big, std::abs(d(v)));
   for (auto& [m, row] : rows) {
+    const double rhs = c.p.c0.count(m) ? d(c.p.c0.at(m)) : 0.0;
+    if (row.empty()) {
+      impossible = impossible || std::abs(rhs) > 1e-9 * big;
+      continue;
+    }
     sdp.A.push_back(row);
-    sdp.a.push_back(c.p.c0.count(m) ? d(c.p.c0.at(m)) : 0.0);
+    sdp.a.push_back(rhs);
   }
 }
 
@@ -98,7 +111,8 @@ Solution solve(const Program& prog) {
     s.sdp.blocks.push_back({static_cast<int>(c.basis.z.size()), false});
     for (const auto& mu : c.mult) s.sdp.blocks.push_back({static_cast<int>(mu.basis.size()), false});
   }
-  for (std::size_t i = 0; i < prog.cons.size(); ++i) constraint_rows(prog.cons[i], L.q_block[i], L, prog.margin, s.sdp);
+  bool impossible = false;
+  for (std::size_t i = 0; i < prog.cons.size(); ++i) constraint_rows(prog.cons[i], L.q_block[i], L, prog.margin, s.sdp, impossible);
   for (const auto& [k, w] : prog.objective) {
     s.sdp.C.push_back({0, static_cast<int>(2 * k), static_cast<int>(2 * k), w});
     s.sdp.C.push_back({0, static_cast<int>(2 * k + 1), static_cast<int>(2 * k + 1), -w});
@@ -116,6 +130,10 @@ Solution solve(const Program& prog) {
     }
     s.sdp.A.push_back(row);
     s.sdp.a.push_back(prog.bound);
+  }
+  if (impossible) {  // a term nothing can make: infeasible without a solve
+    s.sol.status = 1;
+    return s;
   }
   s.sol = convex::solve_sdp(s.sdp);
   if (!s.ok() || s.sol.X.size() != s.sdp.blocks.size()) return s;
