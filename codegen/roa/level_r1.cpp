@@ -7,6 +7,7 @@
 #include <cln/real.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace tfgen::roa {
@@ -71,7 +72,10 @@ bool try_gamma(const ClosedLoop& cl, const R1& r, const Rational& g, double boun
   if (!s.ok()) return L.tried.push_back(unsolved_text(s, at)), false;
   if (s.t <= 1e-12) return L.tried.push_back(fmt::format("{}: margin {:.3g}, no interior point", at, s.t)), false;
   std::vector<Rational> v(s.v.size(), 0);
-  for (std::size_t k = 0; k < s.v.size(); ++k) v[k] = round_sig(s.v[k], 10);
+  double big = 0;
+  for (double x : s.v) big = std::max(big, std::abs(x));
+  for (std::size_t k = 0; k < s.v.size(); ++k)  // the solver's zeros (terms no square can make) exactly zero
+    v[k] = std::abs(s.v[k]) > 1e-9 * big ? round_sig(s.v[k], 10) : Rational(0);
   const convex::ExactCert e = exact_con(prog.cons[0], v, s, 0);
   if (!e.ok) return L.tried.push_back(at + ": " + e.why), false;
   L.cert.gamma = g;
