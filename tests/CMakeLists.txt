@@ -237,6 +237,9 @@ add_test(NAME convex COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex.sh $<TARGET_FILE
 # --certificate, --check and analyze; every hypothesis of the certificate
 # checker broken in turn; the problem's identity (docs/convex.md).
 add_test(NAME convex_verdicts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_verdicts.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
+# tfgen roa (docs/roa.md): gamma against the ray minimum, the V-s iteration,
+# a parameter box, the checker against tampered certificates, bad input.
+add_test(NAME roa COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roa.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
 # The solver layer: retries, the scaled LMI, not established (exit 3), the
 # time limit, the coefficient rule, scratch directories removed on signals.
 add_test(NAME convex_solver COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_solver.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})

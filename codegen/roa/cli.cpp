@@ -147,13 +147,13 @@ int run_roa(int argc, char** argv) {
   const Variant variant = convex::variant_of(app, a.variant);
   (void)variant;
   if (!a.certificate.empty()) {
-    for (const char* o : {"--iterations", "--shape"}) cli::needs(app, o, a.certificate.empty() && (a.degree || app.count("--degree")), "--degree");
   for (const char* o : {"--out", "--V", "--d", "--u", "--controller", "--degree", "--iterations", "--shape"})
       cli::needs(app, o, false, "a synthesis, not --certificate");
     if (so->count()) throw InputError("--solver-seconds: has no effect with --certificate (the check runs no solver)");
     convex::refuse_variant(app, "--certificate");
     return verify(a.certificate, a.file);
   }
+  for (const char* o : {"--iterations", "--shape"}) cli::needs(app, o, app.count("--degree") > 0, "--degree");
   if (a.file.empty()) throw InputError("FILE: a problem file is required");
   convex::set_solver_seconds(solver_s);
   const convex::Problem pr = convex::read_problem(a.file);
