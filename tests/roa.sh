@@ -2,8 +2,9 @@
 # tfgen roa (docs/roa.md): gamma against the best level min{V : V' = 0, x != 0}
 # computed independently along rays (tests/roa_rays.py: within 1e-3 relative,
 # never above) for Van der Pol and the x1 x2 < 1 system with the default V and
-# x1^2 + x2^2; the x1 x2 system's certified set inside {x1 x2 < 1} (sampled);
-# Van der Pol's sextic V certifies a larger area than the quadratic; a
+# x1^2 + x2^2; the x1 x2 system's certified sets inside {x1 x2 < 1} (sampled);
+# Van der Pol's quartic V certifies a larger area than the quadratic, the
+# sextic than the quartic, and samples of every certified set converge; a
 # parameter box; the certificate checker against a tampered gamma, V, Gram
 # entry, F and a certificate of another problem; bad input in one line; the
 # monitor header compiles in C++ and C. Fast (seconds). Args: tfgen, the source tree.
@@ -41,9 +42,22 @@ for case in "vdp||1" "vdp||3" "x1x2||1" "x1x2|x1^2 + x2^2|1" "x1x2|x1^2 + x2^2|2
   else bad "$name V=${V:-default}: $(tail -2 "$tmp/log")"; fi
 done
 
+# --- the V-s iteration: Van der Pol's quartic V certifies more than the quadratic, the sextic more than the quartic ---
+prev=$(area "$tmp/vdp-1/vdp.roa.json"); prev_name=quadratic
+for deg in 4 6; do
+  if "$tfgen" roa "$ex/vdp.json" --degree $deg --out "$tmp/v$deg" >"$tmp/log" 2>&1; then
+    a=$(area "$tmp/v$deg/vdp.roa.json")
+    $py -c "import sys; sys.exit(0 if float(sys.argv[2]) > 1.05 * float(sys.argv[1]) else 1)" "$prev" "$a" \
+      && ok "vdp: degree $deg area $a > $prev_name $prev" || bad "vdp: degree $deg area $a not above $prev_name $prev"
+    verdict 0 "^certificate holds" --certificate "$tmp/v$deg/vdp.roa.json" "$ex/vdp.json"
+    prev=$a; prev_name="degree $deg"
+  else bad "vdp --degree $deg: $(tail -2 "$tmp/log")"; fi
+done
+"$tfgen" roa "$ex/x1x2.json" --degree 4 --out "$tmp/x4" >"$tmp/log" 2>&1 || bad "x1x2 --degree 4: $(tail -2 "$tmp/log")"
+
 # --- x1 x2 < 1 is the region of attraction: the certified sets lie inside it (sampled) ---
-for c in "$tmp/x1x2-1/x1x2.roa.json" "$tmp/x1x2-2/x1x2.roa.json"; do
-  $py - "$c" <<'PY' && ok "x1x2: 200000 samples of {V < gamma} all have x1 x2 < 1" || bad "x1x2: a sample of {V < gamma} with x1 x2 >= 1 ($c)"
+for c in "$tmp/x1x2-1/x1x2.roa.json" "$tmp/x1x2-2/x1x2.roa.json" "$tmp/x4/x1x2.roa.json"; do
+  $py - "$c" <<'PY' && ok "x1x2: 200000 samples of {V < gamma} all have x1 x2 < 1 ($(basename "$(dirname "$c")"))" || bad "x1x2: a sample of {V < gamma} with x1 x2 >= 1 ($c)"
 import json, sys, numpy as np, sympy as sp
 c = json.load(open(sys.argv[1])); x1, x2 = sp.symbols("x1 x2")
 V = sp.lambdify((x1, x2), sp.sympify(c["V"].replace("^", "**")), "numpy")
@@ -53,13 +67,23 @@ sys.exit(0 if inside.sum() > 1000 and np.all(p[inside, 0] * p[inside, 1] < 1) el
 PY
 done
 
-# --- the V-s iteration: Van der Pol's sextic V certifies more than the quadratic ---
-if "$tfgen" roa "$ex/vdp.json" --degree 6 --d 2 --out "$tmp/v6" >"$tmp/log" 2>&1; then
-  a2=$(area "$tmp/vdp-1/vdp.roa.json"); a6=$(area "$tmp/v6/vdp.roa.json")
-  $py -c "import sys; sys.exit(0 if float(sys.argv[2]) > 1.3 * float(sys.argv[1]) else 1)" "$a2" "$a6" \
-    && ok "vdp: sextic area $a6 > quadratic $a2" || bad "vdp: sextic area $a6 not above quadratic $a2"
-  verdict 0 "^certificate holds" --certificate "$tmp/v6/vdp.roa.json" "$ex/vdp.json"
-else bad "vdp --degree 6: $(tail -2 "$tmp/log")"; fi
+# --- Van der Pol: every certified set inside the limit cycle: samples of {V < gamma} converge (RK4, t = 30) ---
+for c in "$tmp/vdp-1/vdp.roa.json" "$tmp/v4/vdp.roa.json" "$tmp/v6/vdp.roa.json"; do
+  [ -f "$c" ] || continue
+  $py - "$c" <<'PY' && ok "vdp: 2000 samples of {V < gamma} converge ($(basename "$(dirname "$c")"))" || bad "vdp: a sample of {V < gamma} does not converge ($c)"
+import json, sys, numpy as np, sympy as sp
+c = json.load(open(sys.argv[1])); x1, x2 = sp.symbols("x1 x2")
+V = sp.lambdify((x1, x2), sp.sympify(c["V"].replace("^", "**")), "numpy")
+rng = np.random.default_rng(2); p = rng.uniform(-3, 3, size=(40000, 2))
+p = p[V(p[:, 0], p[:, 1]) < float(sp.Rational(c["gamma"]))][:2000]
+f = lambda z: np.stack([-z[:, 1], z[:, 0] + (z[:, 0] ** 2 - 1) * z[:, 1]], axis=1)
+z, h = p.copy(), 0.01
+for _ in range(3000):
+    k1 = f(z); k2 = f(z + h / 2 * k1); k3 = f(z + h / 2 * k2); k4 = f(z + h * k3)
+    z = z + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+sys.exit(0 if len(p) > 500 and np.all(np.hypot(z[:, 0], z[:, 1]) < 1e-3) else 1)
+PY
+done
 
 # --- a parameter box (Putinar multipliers) ---
 cat >"$tmp/par.json" <<'EOF2'

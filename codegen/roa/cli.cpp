@@ -35,15 +35,15 @@ void apply_section(const convex::Problem& pr, const CLI::App& app, Args& a) {
   const auto& r = pr.raw.at("roa");
   if (!r.is_object()) throw InputError("roa: must be an object");
   for (const auto& [k, v] : r.items()) {
+    if (k != "V" && k != "shape" && k != "d" && k != "degree" && k != "iterations")
+      throw InputError("roa." + k + ": unknown key (V, degree, d, shape, iterations)");
     const bool given = app.count("--" + k) > 0;
     if (k == "V" || k == "shape") {
       if (!v.is_string()) throw InputError("roa." + k + ": must be a string");
       if (!given) (k == "V" ? a.V : a.shape) = v.get<std::string>();
-    } else if (k == "d" || k == "degree" || k == "iterations") {
+    } else {
       if (!v.is_number_integer()) throw InputError("roa." + k + ": must be an integer");
       if (!given) (k == "d" ? a.d : k == "degree" ? a.degree : a.iterations) = v.get<int>();
-    } else {
-      throw InputError("roa." + k + ": unknown key (V, degree, d, shape, iterations)");
     }
   }
 }
@@ -78,12 +78,14 @@ int run(const convex::Problem& pr, Args& a, const std::string& command) {
   const std::string key = a.V.empty() ? "f" : "--V";
   GiNaC::ex V = a.V.empty() ? default_V(cl) : parse_V(cl, a.V, "--V");
   std::string how = a.V.empty() ? "V = x'Px with A'P + PA = -I (the linearisation)" : "V given";
+  int d = a.d;
   if (a.degree) {
     const Search s = search_V(cl, V, a.degree, a.iterations, a.d, a.shape);
     V = s.V;
     how = s.how;
+    d = s.d;
   }
-  const int d = a.d ? a.d : default_d(cl, V);
+  if (!d) d = default_d(cl, V);
   const Level L = certify_level(cl, V, d, key);
   for (const auto& t : L.tried) std::printf("tried: %s\n", t.c_str());
   if (!L.ok)
@@ -153,12 +155,16 @@ int run_roa(int argc, char** argv) {
     convex::refuse_variant(app, "--certificate");
     return verify(a.certificate, a.file);
   }
-  for (const char* o : {"--iterations", "--shape"}) cli::needs(app, o, app.count("--degree") > 0, "--degree");
   if (a.file.empty()) throw InputError("FILE: a problem file is required");
   convex::set_solver_seconds(solver_s);
   const convex::Problem pr = convex::read_problem(a.file);
   convex::check_variant_name(a.variant, a.file, pr.name + "_roa");
-  apply_section(pr, app, a);
+  try {
+    apply_section(pr, app, a);
+  } catch (const InputError& e) {
+    throw InputError(a.file + ": " + e.what());
+  }
+  for (const char* o : {"--iterations", "--shape"}) cli::needs(app, o, a.degree > 0, "--degree");
   check_numbers(a);
   std::string command = "tfgen roa";
   for (int i = 2; i < argc; ++i) command += std::string(" ") + argv[i];

@@ -22,7 +22,11 @@
 namespace tfgen::roa {
 namespace {
 
-constexpr double kEps = 1e-3;  // V - eps x'x and -V'_2 - eps x'x SOS (V is scaled to level 1)
+constexpr double kEps = 1e-3;
+// The multipliers of step (a) are taken at gamma, beta this much below their
+// optima, where the programs have slack: at the optimum they pin V (the zero
+// set of the (R1) polynomial is a whole ray for a homogeneous lambda V').
+constexpr double kBack = 2e-2;  // V - eps x'x and -V'_2 - eps x'x SOS (V is scaled to level 1)
 
 struct Ctx {
   const ClosedLoop& cl;
@@ -58,7 +62,18 @@ bool beta_step(const Ctx& c, const GiNaC::ex& V, double& beta, GiNaC::ex& mu) {
   if (!s.ok()) return false;
   beta = s.v[0];
   mu = from_doubles(c, mmu, s.v, 1);
-  return beta > 0;
+  if (!(beta > 0)) return false;
+  Program m;  // an interior mu: beta fixed a little below its optimum, the margin maximised
+  SosCon cm = con;
+  cm.p.c.clear();
+  for (const auto& [mono, v] : T(c, -sk * GiNaC::numeric(round_sig(beta * (1 - kBack), 12)))) cm.p.c0[mono] += v;
+  for (std::size_t j = 0; j < mmu.size(); ++j) cm.p.c[j] = con.p.c.at(j + 1);
+  m.vars = mmu.size();
+  m.margin = true;
+  m.cons.push_back(cm);
+  const Solution si = solve(m);
+  if (si.ok() && si.t > 0) mu = from_doubles(c, mmu, si.v, 0);
+  return true;
 }
 
 // (b): V and beta for lambda, mu fixed.
@@ -104,17 +119,18 @@ Search search_V(const ClosedLoop& cl, const GiNaC::ex& V0, int degree, int itera
     throw InputError("--shape: q must be a positive-definite quadratic form in the states");
   for (const auto& m : convex::monomials(static_cast<int>(c.xp.size()), 2, degree))
     if (std::all_of(m.begin() + static_cast<long>(cl.pr.n()), m.end(), [](int e) { return e == 0; })) c.mv.push_back(m);
+  Search out;
   GiNaC::ex Vt = 0;  // a template V of the degree: the degrees of (R1)
   for (const auto& m : c.mv) Vt += convex::mono_ex(m, c.xp);
-  c.d = d ? d : default_d(cl, Vt);
+  c.d = d ? d : default_d(cl, Vt) + 1;  // one more than the degrees need: lambda not a constant
+  out.d = c.d;
   c.mult1 = box_multipliers(cl.pr, 2 * c.d + degree);
   c.mult4 = box_multipliers(cl.pr, 3);
-  Search out;
   GiNaC::ex V = V0;
   double best = -1, last = -1;
   int rounds = 0;
   for (int it = 0; it < iterations; ++it) {
-    const LevelOpt L = optimise_level(cl, V, it == 0 ? default_d(cl, V) : c.d);
+    const LevelOpt L = optimise_level(cl, V, it == 0 ? default_d(cl, V) : c.d, kBack);
     if (!L.ok || !(L.gamma > 0)) break;
     V = GiNaC::expand(V / GiNaC::numeric(round_sig(L.gamma, 12)));
     GiNaC::ex lambda = 0;

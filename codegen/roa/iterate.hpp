@@ -12,6 +12,7 @@ struct Search {
   GiNaC::ex V;       // the best iterate (rational coefficients), scaled to level about 1
   std::string how;   // "V-s iteration: degree 4, 6 round(s), beta 1.3"
   std::vector<double> beta;  // the improving betas
+  int d = 1;                 // the d of (R1) used (the final certificate's too)
 };
 
 // From V0 (quadratic, positive definite), at most `iterations` rounds; every

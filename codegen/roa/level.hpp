@@ -60,7 +60,9 @@ struct LevelOpt {
   std::vector<double> lambda;  // on lambda_monomials
   std::string why;
 };
-LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d);
+// With back > 0: gamma = gamma* (1 - back) and lambda of the maximal-margin
+// solve there (an interior point), when it is solved.
+LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d, double back = 0);
 std::vector<Mono> lambda_monomials(const ClosedLoop& cl, const GiNaC::ex& V, int d);
 
 // (x'x)^d as a GiNaC expression.

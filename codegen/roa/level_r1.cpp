@@ -95,7 +95,7 @@ std::vector<Mono> lambda_monomials(const ClosedLoop& cl, const GiNaC::ex& V, int
   return ms;
 }
 
-LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d) {
+LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d, double back) {
   const R1 r = r1_data(cl, V, d);
   const Solution s = solve(r1_program(r, std::nullopt));
   LevelOpt o;
@@ -103,6 +103,15 @@ LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d) {
   o.ok = true;
   o.gamma = s.v[0];
   o.lambda.assign(s.v.begin() + 1, s.v.end());
+  if (back <= 0 || !(o.gamma > 0)) return o;
+  double l1 = 0;
+  for (double v : o.lambda) l1 += std::abs(v);
+  Program p = r1_program(r, round_sig(o.gamma * (1 - back), 12));  // an interior lambda: slack for the V step
+  p.bound = 10 * l1 + 1;
+  const Solution m = solve(p);
+  if (!m.ok() || m.t <= 0) return o;
+  o.gamma = cln::double_approx(round_sig(o.gamma * (1 - back), 12));
+  o.lambda = m.v;
   return o;
 }
 
