@@ -125,8 +125,20 @@ verdict 2 "^tfgen: error: --degree: must be 2, 4 or 6" "$ex/vdp.json" --degree 3
 verdict 2 "^tfgen: error: --shape needs --degree" "$ex/vdp.json" --shape "x1^2 + x2^2" --out "$tmp/no"
 [ -e "$tmp/no" ] && bad "bad input wrote $tmp/no" || ok "bad input wrote nothing"
 
-# --- a controller from --u, and the monitor in C++ and C ---
+# --- a controller from --u and from a tfgen lmi header; the "roa" section of a problem file ---
 verdict 0 "^certified: V < gamma" "$src/examples/convex/ex6_4.json" --u "u=-2*x1 - 2*x2" --out "$tmp/u"
+"$tfgen" lmi "$src/examples/convex/ex6_4.json" --out "$tmp/lmi" >/dev/null 2>&1 || bad "tfgen lmi ex6_4"
+verdict 0 "^closed loop \(the controller .*ex6_4.hpp \(lmi\)\)" "$src/examples/convex/ex6_4.json" --controller "$tmp/lmi/ex6_4.hpp" --out "$tmp/lmir"
+verdict 0 "F the closed loop of" --certificate "$tmp/lmir/ex6_4.roa.json" "$src/examples/convex/ex6_4.json"
+$py -c "import json, sys; c = json.load(open(sys.argv[1])); c['u'][0] = c['u'][0] + ' - 1/10*x1'; json.dump(c, open(sys.argv[2], 'w'))" "$tmp/lmir/ex6_4.roa.json" "$tmp/u_tampered.json"
+verdict 2 "a certificate of another problem: its F\[1\] \(the closed loop f \+ g u\) differs" --certificate "$tmp/u_tampered.json" "$src/examples/convex/ex6_4.json"
+$py -c "import json, sys; d = json.load(open(sys.argv[1])); d['roa'] = {'V': 'x1^2 + x2^2', 'd': 2}; json.dump(d, open(sys.argv[2], 'w'))" "$ex/x1x2.json" "$tmp/sec.json"
+verdict 0 "^V = x2\^2 \+ x1\^2  \(V given, d = 2\)" "$tmp/sec.json" --out "$tmp/sec"
+$py -c "import json, sys; d = json.load(open(sys.argv[1])); d['roa'] = {'colour': 1}; json.dump(d, open(sys.argv[2], 'w'))" "$ex/x1x2.json" "$tmp/sec_bad.json"
+verdict 2 "^tfgen: error: .*sec_bad.json: roa.colour: unknown key" "$tmp/sec_bad.json" --out "$tmp/no2"
+[ -e "$tmp/no2" ] && bad "a bad roa section wrote $tmp/no2" || ok "a bad roa section wrote nothing"
+
+# --- the monitor in C++ and C ---
 "$tfgen" roa "$ex/vdp.json" --lang c --scalar float --out "$tmp/mc" >/dev/null 2>&1 || bad "--lang c --scalar float"
 printf '#include "vdp_roa.hpp"\nint main() { double x[2] = {0.1, 0.2}, y[2] = {3, 0}; return vdp_roa::inside(x) && !vdp_roa::inside(y) ? 0 : 1; }\n' >"$tmp/m.cpp"
 printf '#include "vdp_roa.h"\nint main(void) { float x[2] = {0.1f, 0.2f}; return vdp_roa_inside(x) ? 0 : 1; }\n' >"$tmp/m.c"
