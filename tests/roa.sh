@@ -91,6 +91,11 @@ cat >"$tmp/par.json" <<'EOF2'
 EOF2
 verdict 0 "^certified: V < gamma" "$tmp/par.json" --V "x1^2 + x2^2" --out "$tmp/par"
 verdict 0 "p in \[1, 3\]" --certificate "$tmp/par/par.roa.json" "$tmp/par.json"
+cat >"$tmp/par2.json" <<'EOF2'
+{"name": "par2", "states": ["x1", "x2"], "parameters": {"p": ["1/2", 2]}, "f": ["-p*x1 + x2", "-x2 + x1^2"]}
+EOF2
+verdict 0 "^certified: V < gamma" "$tmp/par2.json" --out "$tmp/par2"
+verdict 0 "p in \[1/2, 2\]" --certificate "$tmp/par2/par2.roa.json" "$tmp/par2.json"
 
 # --- the checker: tampered files ---
 c=$tmp/vdp-1/vdp.roa.json

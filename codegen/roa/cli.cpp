@@ -70,6 +70,28 @@ nlohmann::ordered_json summary_json(const SetSize& s, const Level& L, const std:
   return j;
 }
 
+// The first of the candidates (the V-s iterates, best first) certified by
+// (R1). key "" (an iterate): a hypothesis that fails is not established,
+// and the next candidate is tried; else it is bad input naming the key.
+Level certify_best(const ClosedLoop& cl, const std::vector<GiNaC::ex>& candidates, int d, const std::string& key) {
+  Level L;
+  std::vector<std::string> tried;
+  for (const auto& V : candidates) {
+    try {
+      L = certify_level(cl, V, d, key.empty() ? "the V-s iterate" : key);
+    } catch (const InputError& e) {
+      if (!key.empty()) throw;
+      L = Level{};
+      L.cert.V = V;
+      L.tried.push_back(e.what());
+    }
+    tried.insert(tried.end(), L.tried.begin(), L.tried.end());
+    if (L.ok) break;
+  }
+  L.tried = tried;
+  return L;
+}
+
 int run(const convex::Problem& pr, Args& a, const std::string& command) {
   const ClosedLoop cl = closed_loop(pr, a.u, a.controller);
   std::printf("closed loop (%s):\n", cl.source.c_str());
@@ -79,19 +101,22 @@ int run(const convex::Problem& pr, Args& a, const std::string& command) {
   GiNaC::ex V = a.V.empty() ? default_V(cl) : parse_V(cl, a.V, "--V");
   std::string how = a.V.empty() ? "V = x'Px with A'P + PA = -I (the linearisation)" : "V given";
   int d = a.d;
+  std::vector<GiNaC::ex> candidates{V};
   if (a.degree) {
     const Search s = search_V(cl, V, a.degree, a.iterations, a.d, a.shape);
-    V = s.V;
+    candidates = s.candidates;
     how = s.how;
     d = s.d;
   }
   if (!d) d = default_d(cl, V);
-  const Level L = certify_level(cl, V, d, key);
+  const Level L = certify_best(cl, candidates, d, a.degree ? "" : key);
+  V = L.cert.V;
   for (const auto& t : L.tried) std::printf("tried: %s\n", t.c_str());
   if (!L.ok)
     throw NotEstablished(fmt::format("no exact certificate of a level of V = {} with d = {} ({} attempt(s), listed above; "
                                      "a larger --d may help)", convex::poly_string(convex::terms_of(V, cl.xp()), cl.names()),
                                      d, L.tried.size()));
+  if (candidates.size() > 1 && !(L.cert.V - candidates.front()).is_zero()) how += "; certified: a previous iterate";
   const SetSize size = set_size(cl, V, L.cert.gamma);
   const nlohmann::ordered_json cert = certificate_json(cl, L.cert, summary_json(size, L, how));
   const RoaCheck chk = check_certificate(cert);  // the file's own checker, before anything is written

@@ -4,7 +4,7 @@
 //       beta and mu by (x'x)^k (q - beta) - mu (1 - V) SOS, so {q < beta} in {V < 1};
 //   (b) lambda, mu fixed: V of the given degree and beta by
 //       (x'x)^d (V - 1) + lambda V' SOS, (x'x)^k (q - beta) - mu (1 - V) SOS,
-//       V - eps x'x SOS, -(quadratic part of V') - eps x'x SOS; max beta.
+//       V - eps sum_k (x'x)^k SOS, -(quadratic part of V') - eps x'x SOS; max beta.
 // Each round keeps the previous V feasible, so beta does not decrease.
 #include "roa/iterate.hpp"
 
@@ -26,7 +26,8 @@ constexpr double kEps = 1e-3;
 // The multipliers of step (a) are taken at gamma, beta this much below their
 // optima, where the programs have slack: at the optimum they pin V (the zero
 // set of the (R1) polynomial is a whole ray for a homogeneous lambda V').
-constexpr double kBack = 2e-2;  // V - eps x'x and -V'_2 - eps x'x SOS (V is scaled to level 1)
+constexpr double kBack = 2e-2;
+constexpr double kBetaMax = 100;  // far below Program::bound  // V - eps x'x and -V'_2 - eps x'x SOS (V is scaled to level 1)
 
 struct Ctx {
   const ClosedLoop& cl;
@@ -76,11 +77,19 @@ bool beta_step(const Ctx& c, const GiNaC::ex& V, double& beta, GiNaC::ex& mu) {
   return true;
 }
 
+// sum_{k=1}^{degree/2} (x'x)^k: V minus eps times this SOS keeps V's Gram
+// matrix positive definite on every monomial of degree 1 .. degree/2.
+GiNaC::ex v_floor(const Ctx& c) {
+  GiNaC::ex s = 0;
+  for (int k = 1; k <= c.degree / 2; ++k) s += norm_power(c.x, k);
+  return s;
+}
+
 // (b): V and beta for lambda, mu fixed.
 bool v_step(const Ctx& c, const GiNaC::ex& lambda, const GiNaC::ex& mu, GiNaC::ex& V, double& beta) {
   const GiNaC::ex sd = norm_power(c.x, c.d), sk = norm_power(c.x, c.k), xx = norm_power(c.x, 1);
   SosCon c1{"(R1) at level 1", {T(c, -sd), {}}, {}, c.mult1}, c2{"beta", {T(c, sk * c.q - mu), {}}, {}, {}},
-      c3{"V - eps x'x", {T(c, -kEps * xx), {}}, {}, {}}, c4{"-V'_2 - eps x'x", {T(c, -kEps * xx), {}}, {}, c.mult4};
+      c3{"V - eps sum_k (x'x)^k", {T(c, -kEps * v_floor(c)), {}}, {}, {}}, c4{"-V'_2 - eps x'x", {T(c, -kEps * xx), {}}, {}, c.mult4};
   c2.p.c[0] = T(c, -sk);
   for (std::size_t j = 0; j < c.mv.size(); ++j) {
     const GiNaC::ex m = convex::mono_ex(c.mv[j], c.xp), md = vdot(m, c.cl.F, c.x);
@@ -141,7 +150,8 @@ Search search_V(const ClosedLoop& cl, const GiNaC::ex& V0, int degree, int itera
     if (!beta_step(c, V, beta, mu)) break;
     ++rounds;
     std::printf("V-s iteration %d: beta = %.6g (degree %d)\n", it + 1, beta, high_degree(V, c.x));
-    if (beta > best) best = beta, out.V = rounded(c, V), out.beta.push_back(beta);
+    if (beta > kBetaMax) break;  // beta at the variables' bound: the step is not to be trusted
+    if (beta > best) best = beta, out.candidates.insert(out.candidates.begin(), rounded(c, V)), out.beta.push_back(beta);
     if (last > 0 && beta < last * (1 + 1e-3)) break;
     last = beta;
     if (it == 0 && degree > 2) {  // the first (R1) has V0's degrees: lambda padded with zeros is valid for d
@@ -154,6 +164,7 @@ Search search_V(const ClosedLoop& cl, const GiNaC::ex& V0, int degree, int itera
     V = Vn;
   }
   if (best <= 0) throw NotEstablished("the V-s iteration found no iterate (the first (R1) or beta step was not solved)");
+  out.V = out.candidates.front();
   out.how = fmt::format("V-s iteration: degree {}, {} round(s), beta {:.6g}", degree, rounds, best);
   return out;
 }

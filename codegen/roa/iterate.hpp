@@ -12,6 +12,7 @@ struct Search {
   GiNaC::ex V;       // the best iterate (rational coefficients), scaled to level about 1
   std::string how;   // "V-s iteration: degree 4, 6 round(s), beta 1.3"
   std::vector<double> beta;  // the improving betas
+  std::vector<GiNaC::ex> candidates;  // every improving iterate, the best first (V is the first)
   int d = 1;                 // the d of (R1) used (the final certificate's too)
 };
 

@@ -63,7 +63,8 @@ struct LevelOpt {
 // With back > 0: gamma = gamma* (1 - back) and lambda of the maximal-margin
 // solve there (an interior point), when it is solved.
 LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d, double back = 0);
-std::vector<Mono> lambda_monomials(const ClosedLoop& cl, const GiNaC::ex& V, int d);
+// The monomials of lambda: degree 0 .. 2d + deg V - deg V' (with_p: in x and p, else in x).
+std::vector<Mono> lambda_monomials(const ClosedLoop& cl, const GiNaC::ex& V, int d, bool with_p = false);
 
 // (x'x)^d as a GiNaC expression.
 GiNaC::ex norm_power(const Symbols& x, int d);

@@ -21,11 +21,11 @@ struct R1 {
   Basis basis;
 };
 
-R1 r1_data(const ClosedLoop& cl, const GiNaC::ex& V, int d) {
+R1 r1_data(const ClosedLoop& cl, const GiNaC::ex& V, int d, bool lambda_p = false) {
   R1 r;
   const auto xp = cl.xp();
   const GiNaC::ex s = norm_power(cl.x(), d), Vd = vdot(V, cl.F, cl.x());
-  r.lambda = lambda_monomials(cl, V, d);
+  r.lambda = lambda_monomials(cl, V, d, lambda_p);
   r.base.c0 = convex::terms_of(s * V, xp);
   r.minus_s = convex::terms_of(-s, xp);
   for (std::size_t k = 0; k < r.lambda.size(); ++k)
@@ -87,11 +87,13 @@ bool try_gamma(const ClosedLoop& cl, const R1& r, const Rational& g, double boun
 
 }  // namespace
 
-std::vector<Mono> lambda_monomials(const ClosedLoop& cl, const GiNaC::ex& V, int d) {
+std::vector<Mono> lambda_monomials(const ClosedLoop& cl, const GiNaC::ex& V, int d, bool with_p) {
   const int D = high_degree(vdot(V, cl.F, cl.x()), cl.xp()), top = 2 * d + high_degree(V, cl.x());
   if (top < D) throw InputError(fmt::format("--d: {} is too small: (x'x)^d V has degree {} below V''s {} (take d >= {})", d, top, D,
                                             default_d(cl, V)));
-  auto ms = convex::monomials(static_cast<int>(cl.pr.n() + cl.pr.q()), 0, top - D);
+  std::vector<Mono> ms;
+  for (const Mono& m : convex::monomials(static_cast<int>(cl.pr.n() + cl.pr.q()), 0, top - D))
+    if (with_p || std::all_of(m.begin() + static_cast<long>(cl.pr.n()), m.end(), [](int e) { return e == 0; })) ms.push_back(m);
   return ms;
 }
 
@@ -115,25 +117,43 @@ LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d, double 
   return o;
 }
 
+namespace {
+
+// (R1) for one form of lambda: max gamma, then gamma rounded down, backing off.
+bool certify_form(const ClosedLoop& cl, const GiNaC::ex& V, int d, bool lambda_p, Level& L) {
+  const std::string form = lambda_p ? " (lambda in x and p)" : "";
+  const R1 r = r1_data(cl, V, d, lambda_p);
+  const Solution s = solve(r1_program(r, std::nullopt));
+  L.solve_s += s.sol.seconds;
+  if (!s.ok()) return L.tried.push_back(unsolved_text(s, "(R1), max gamma" + form)), false;
+  L.gamma_opt = s.v[0];
+  double l1 = 0;
+  for (std::size_t k = 1; k < s.v.size(); ++k) l1 += std::abs(s.v[k]);
+  if (!(L.gamma_opt > 0)) return L.tried.push_back(fmt::format("(R1){}: the largest gamma is {:.6g}, not positive", form, L.gamma_opt)), false;
+  Rational last = -1;
+  for (double back : {0.0, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 1e-2, 1e-1}) {  // gamma rounded down to 5 digits, backing off when rounding fails
+    const Rational g = floor_sig(L.gamma_opt * (1 - back), 5);
+    if (g == last) continue;
+    last = g;
+    if (try_gamma(cl, r, g, 10 * l1 + 1, L)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+// With parameters, lambda free of p first: (R1) is then affine in p (for F
+// affine in p) and the Newton polytope prunes every monomial with p from the
+// basis; then lambda in (x, p).
 Level certify_level(const ClosedLoop& cl, const GiNaC::ex& V, int d, const std::string& key) {
   Level L;
   L.cert.V = V;
   L.cert.d = d;
   std::string why;
   if (!certify_hypotheses(cl, V, key, L.cert, why)) return L.tried.push_back(why), L;
-  const R1 r = r1_data(cl, V, d);
-  const Solution s = solve(r1_program(r, std::nullopt));
-  L.solve_s += s.sol.seconds;
-  if (!s.ok()) return L.tried.push_back(unsolved_text(s, "(R1), max gamma")), L;
-  L.gamma_opt = s.v[0];
-  double l1 = 0;
-  for (std::size_t k = 1; k < s.v.size(); ++k) l1 += std::abs(s.v[k]);
-  if (!(L.gamma_opt > 0)) return L.tried.push_back(fmt::format("(R1): the largest gamma is {:.6g}, not positive", L.gamma_opt)), L;
-  for (double back : {0.0, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 1e-2, 1e-1}) {  // gamma rounded down to 5 digits, backing off when rounding fails
-    const Rational g = floor_sig(L.gamma_opt * (1 - back), 5);
-    if (!L.tried.empty() && g == L.cert.gamma) continue;
-    L.cert.gamma = g;
-    if (try_gamma(cl, r, g, 10 * l1 + 1, L)) return L.ok = true, L;
+  for (bool lambda_p : {false, true}) {
+    if (lambda_p && cl.pr.q() == 0) break;
+    if (certify_form(cl, V, d, lambda_p, L)) return L.ok = true, L;
   }
   return L;
 }
