@@ -240,6 +240,9 @@ add_test(NAME convex_verdicts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_verdict
 # tfgen roa (docs/roa.md): gamma against the ray minimum, the V-s iteration,
 # a parameter box, the checker against tampered certificates, bad input.
 add_test(NAME roa COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roa.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
+add_executable(roa_tests roa_test.cpp)
+target_link_libraries(roa_tests PRIVATE tfgen_roa Catch2::Catch2)
+add_test(NAME roa_unit COMMAND roa_tests)
 # The solver layer: retries, the scaled LMI, not established (exit 3), the
 # time limit, the coefficient rule, scratch directories removed on signals.
 add_test(NAME convex_solver COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_solver.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
