@@ -103,6 +103,7 @@ bool v_step(const Ctx& c, const GiNaC::ex& lambda, const GiNaC::ex& mu, GiNaC::e
   p.objective[0] = 1;
   for (SosCon* con : {&c1, &c2, &c3, &c4}) con->basis = basis_for(con->p, con->mult, c.cl.pr.n()), p.cons.push_back(*con);
   const Solution s = solve(p);
+  if (!s.ok()) std::printf("V-s iteration: stopped: %s\n", unsolved_text(s, "the V step").c_str());
   if (!s.ok() || !(s.v[0] > 0)) return false;
   beta = s.v[0];
   V = from_doubles(c, c.mv, s.v, 1);
@@ -140,14 +141,20 @@ Search search_V(const ClosedLoop& cl, const GiNaC::ex& V0, int degree, int itera
   int rounds = 0;
   for (int it = 0; it < iterations; ++it) {
     const LevelOpt L = optimise_level(cl, V, it == 0 ? default_d(cl, V) : c.d, kBack);
-    if (!L.ok || !(L.gamma > 0)) break;
+    if (!L.ok || !(L.gamma > 0)) {
+      std::printf("V-s iteration %d: stopped at (R1): %s\n", it + 1, L.ok ? "gamma not positive" : L.why.c_str());
+      break;
+    }
     V = GiNaC::expand(V / GiNaC::numeric(round_sig(L.gamma, 12)));
     GiNaC::ex lambda = 0;
     const auto lm = lambda_monomials(cl, V, it == 0 ? default_d(cl, V) : c.d);
     for (std::size_t j = 0; j < lm.size(); ++j) lambda += GiNaC::numeric(round_sig(L.lambda[j], 12)) * convex::mono_ex(lm[j], c.xp);
     double beta = 0;
     GiNaC::ex mu;
-    if (!beta_step(c, V, beta, mu)) break;
+    if (!beta_step(c, V, beta, mu)) {
+      std::printf("V-s iteration %d: stopped at the beta step (not solved)\n", it + 1);
+      break;
+    }
     ++rounds;
     std::printf("V-s iteration %d: beta = %.6g (degree %d)\n", it + 1, beta, high_degree(V, c.x));
     if (beta > kBetaMax) break;  // beta at the variables' bound: the step is not to be trusted
