@@ -190,6 +190,7 @@ int run_roa(int argc, char** argv) {
     throw InputError(a.file + ": " + e.what());
   }
   for (const char* o : {"--iterations", "--shape"}) cli::needs(app, o, a.degree > 0, "--degree");
+  if (app.count("--d") && a.d < 1) throw InputError("--d: must be 1..10");
   check_numbers(a);
   std::string command = "tfgen roa";
   for (int i = 2; i < argc; ++i) command += std::string(" ") + argv[i];
