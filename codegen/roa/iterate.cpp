@@ -22,12 +22,13 @@
 namespace tfgen::roa {
 namespace {
 
-constexpr double kEps = 1e-3;
+// V - eps sum_k (x'x)^k and -V'_2 - eps x'x SOS (V is scaled to level 1); exact, as every datum
+const GiNaC::numeric kEps(1, 10000000);
 // The multipliers of step (a) are taken at gamma, beta this much below their
 // optima, where the programs have slack: at the optimum they pin V (the zero
 // set of the (R1) polynomial is a whole ray for a homogeneous lambda V').
 constexpr double kBack = 2e-2;
-constexpr double kBetaMax = 100;  // far below Program::bound  // V - eps x'x and -V'_2 - eps x'x SOS (V is scaled to level 1)
+constexpr double kBetaMax = 100;  // far below Program::bound
 
 struct Ctx {
   const ClosedLoop& cl;
