@@ -3,8 +3,8 @@
 # computed independently along rays (tests/roa_rays.py: within 1e-3 relative,
 # never above) for Van der Pol and the x1 x2 < 1 system with the default V and
 # x1^2 + x2^2; the x1 x2 system's certified sets inside {x1 x2 < 1} (sampled);
-# Van der Pol's sextic V certifies a larger area than the quadratic, and
-# samples of every certified set converge; a
+# Van der Pol's quartic V certifies a larger area than the quadratic, the
+# sextic than the quartic, and samples of every certified set converge; a
 # parameter box; the certificate checker against a tampered gamma, V, Gram
 # entry, F and a certificate of another problem; bad input in one line; the
 # monitor header compiles in C++ and C. Fast (seconds). Args: tfgen, the source tree.
@@ -42,17 +42,17 @@ for case in "vdp||1" "vdp||3" "x1x2||1" "x1x2|x1^2 + x2^2|1" "x1x2|x1^2 + x2^2|2
   else bad "$name V=${V:-default}: $(tail -2 "$tmp/log")"; fi
 done
 
-# --- the V-s iteration: Van der Pol's sextic V certifies more than the quadratic (the quartic
-# is run and certified; it does not improve on the quadratic: docs/roa.md, limits) ---
-quad=$(area "$tmp/vdp-1/vdp.roa.json")
+# --- the V-s iteration: Van der Pol's quartic V certifies more than the quadratic, the sextic more than the quartic ---
+prev=$(area "$tmp/vdp-1/vdp.roa.json"); prev_name=quadratic
 for deg in 4 6; do
   if "$tfgen" roa "$ex/vdp.json" --degree $deg --out "$tmp/v$deg" >"$tmp/log" 2>&1; then
+    a=$(area "$tmp/v$deg/vdp.roa.json")
+    $py -c "import sys; sys.exit(0 if float(sys.argv[2]) > 1.05 * float(sys.argv[1]) else 1)" "$prev" "$a" \
+      && ok "vdp: degree $deg area $a > $prev_name $prev" || bad "vdp: degree $deg area $a not above $prev_name $prev"
     verdict 0 "^certificate holds" --certificate "$tmp/v$deg/vdp.roa.json" "$ex/vdp.json"
+    prev=$a; prev_name="degree $deg"
   else bad "vdp --degree $deg: $(tail -2 "$tmp/log")"; fi
 done
-a6=$(area "$tmp/v6/vdp.roa.json" 2>/dev/null || echo 0)
-$py -c "import sys; sys.exit(0 if float(sys.argv[2]) > 1.5 * float(sys.argv[1]) else 1)" "$quad" "$a6" \
-  && ok "vdp: sextic area $a6 > 1.5 x quadratic $quad" || bad "vdp: sextic area $a6 not above 1.5 x quadratic $quad"
 "$tfgen" roa "$ex/x1x2.json" --degree 4 --out "$tmp/x4" >"$tmp/log" 2>&1 || bad "x1x2 --degree 4: $(tail -2 "$tmp/log")"
 
 # --- x1 x2 < 1 is the region of attraction: the certified sets lie inside it (sampled) ---

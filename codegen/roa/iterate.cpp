@@ -139,6 +139,7 @@ Search search_V(const ClosedLoop& cl, const GiNaC::ex& V0, int degree, int itera
   c.mult4 = box_multipliers(cl.pr, 3);
   GiNaC::ex V = V0;
   double best = -1, last = -1;
+  int stale = 0;
   int rounds = 0;
   for (int it = 0; it < iterations; ++it) {
     const LevelOpt L = optimise_level(cl, V, it == 0 ? default_d(cl, V) : c.d, kBack);
@@ -160,7 +161,10 @@ Search search_V(const ClosedLoop& cl, const GiNaC::ex& V0, int degree, int itera
     std::printf("V-s iteration %d: beta = %.6g (degree %d)\n", it + 1, beta, high_degree(V, c.x));
     if (beta > kBetaMax) break;  // beta at the variables' bound: the step is not to be trusted
     if (beta > best) best = beta, out.candidates.insert(out.candidates.begin(), rounded(c, V)), out.beta.push_back(beta);
-    if (last > 0 && beta < last * (1 + 1e-3)) break;
+    // two rounds in a row without a relative gain of 1e-3: the first V step of a
+    // higher degree starts from the quadratic V and often gains nothing yet
+    stale = last > 0 && beta < last * (1 + 1e-3) ? stale + 1 : 0;
+    if (stale >= 2) break;
     last = beta;
     if (it == 0 && degree > 2) {  // the first (R1) has V0's degrees: lambda padded with zeros is valid for d
       const int d0 = default_d(cl, V);
