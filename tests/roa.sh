@@ -128,6 +128,7 @@ verdict 2 "^tfgen: error: inputs: the problem has inputs: give the controller" "
 verdict 2 "^tfgen: error: --u: 'v=-x1' must be INPUT=EXPR" "$src/examples/convex/ex6_4.json" --u "v=-x1" --out "$tmp/no"
 verdict 2 "^tfgen: error: --degree: must be 2, 4 or 6" "$ex/vdp.json" --degree 3 --out "$tmp/no"
 verdict 2 "^tfgen: error: --d: must be 1..10" "$ex/vdp.json" --d 0 --out "$tmp/no"
+verdict 2 "^tfgen: error: --jacobian: the monitor" "$ex/vdp.json" --jacobian --out "$tmp/no"
 verdict 2 "^tfgen: error: --shape needs --degree" "$ex/vdp.json" --shape "x1^2 + x2^2" --out "$tmp/no"
 [ -e "$tmp/no" ] && bad "bad input wrote $tmp/no" || ok "bad input wrote nothing"
 

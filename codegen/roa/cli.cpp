@@ -171,8 +171,9 @@ int run_roa(int argc, char** argv) {
   auto* so = app.add_option("--solver-seconds", solver_s, fmt::format("wall-clock limit of the SDP solves (default {})", convex::kDefaultSolverSeconds));
   convex::add_variant_options(app, a.variant);
   if (const auto rc = convex::parse_subcommand(app, argc, argv)) return *rc;
-  const Variant variant = convex::variant_of(app, a.variant);
-  (void)variant;
+  (void)convex::variant_of(app, a.variant);  // --lang, --scalar checked; --step refused
+  if (a.variant.jacobian && a.certificate.empty())
+    throw InputError("--jacobian: the monitor V(x), inside(x) has no jacobian() (leave --jacobian out)");
   if (!a.certificate.empty()) {
   for (const char* o : {"--out", "--V", "--d", "--u", "--controller", "--degree", "--iterations", "--shape"})
       cli::needs(app, o, false, "a synthesis, not --certificate");
