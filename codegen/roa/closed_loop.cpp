@@ -60,8 +60,11 @@ std::vector<GiNaC::ex> controller_u(const convex::Problem& pr, const std::string
   const auto key = [&](const std::string& k) { return "--controller: " + path + ": " + k; };
   try {
     kind = m.at("kind").get<std::string>();
-    if (m.at("problem").value("name", "") != pr.name || m.at("problem").at("states") != nlohmann::ordered_json(pr.states))
-      throw InputError(key("problem") + ": the controller is not of problem '" + pr.name + "' (name or states differ)");
+    // Another model of the same plant (pendulum_poly for pendulum) may take its controller:
+    // the states and inputs must be the same, in the same order.
+    const auto& of = m.at("problem");
+    if (of.at("states") != nlohmann::ordered_json(pr.states) || of.value("inputs", nlohmann::ordered_json::array()) != nlohmann::ordered_json(pr.inputs))
+      throw InputError(key("problem") + ": the controller's states or inputs are not those of problem '" + pr.name + "'");
     std::vector<GiNaC::ex> u(pr.m(), 0);
     if (kind == "lmi") {
       const auto& K = m.at("controller").at("K_exact");
