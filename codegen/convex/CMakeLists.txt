@@ -1,7 +1,7 @@
 # Convex synthesis (issue 12, spec convex-synthesis.md): problem files, LMI
 # and SOS synthesis, CSDP in a child process, exact certificates, emission.
 add_library(tfgen_convex STATIC
-  poly.cpp ldl.cpp putinar.cpp exact.cpp analyze.cpp problem.cpp density_input.cpp sdp.cpp solver_process.cpp csdp_child.cpp lmi.cpp emit.cpp variant_cli.cpp cli.cpp sos_cli.cpp newton.cpp sos.cpp certificate.cpp check.cpp plant.cpp)
+  poly.cpp ldl.cpp putinar.cpp exact.cpp analyze.cpp problem.cpp density_input.cpp sdp.cpp solver_process.cpp csdp_child.cpp lmi.cpp lmi_program.cpp lmi_objectives.cpp lmi_regions.cpp lmi_robust.cpp lmi_checks.cpp emit.cpp variant_cli.cpp cli.cpp sos_cli.cpp newton.cpp sos.cpp certificate.cpp check.cpp plant.cpp)
 # The hypotheses of Theorem 6, the certificate checker, the problem's identity.
 target_sources(tfgen_convex PRIVATE hypotheses.cpp certificate_check.cpp identity.cpp)
 # The convex controller's template, compiled in; tfgen_add_controller and the

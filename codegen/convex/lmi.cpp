@@ -49,6 +49,12 @@ RatMatrix mul(const RatMatrix& X, const RatMatrix& Y) {
 }  // namespace
 
 Linear linearize(const Problem& pr) {
+  std::vector<Rational> centre;
+  for (const auto& q : pr.parameters) centre.push_back((q.lo + q.hi) / 2);
+  return linearize_at(pr, centre);
+}
+
+Linear linearize_at(const Problem& pr, const std::vector<Rational>& p) {
   Linear lin;
   if (pr.lmi.A) {
     lin.A = *pr.lmi.A;
@@ -58,8 +64,7 @@ Linear linearize(const Problem& pr) {
   }
   GiNaC::exmap at;
   for (const auto& s : pr.x) at[s] = 0;
-  for (std::size_t k = 0; k < pr.q(); ++k)
-    at[pr.p[k]] = GiNaC::numeric((pr.parameters[k].lo + pr.parameters[k].hi) / 2);
+  for (std::size_t k = 0; k < pr.q(); ++k) at[pr.p[k]] = GiNaC::numeric(p[k]);
   const GiNaC::ex h0 = pr.h.subs(at);  // f = f~/h, g = g~/h (6.3.6) with f~(0) = 0: the Jacobians are f~'(0)/h(0), g~(0)/h(0)
   for (std::size_t i = 0; i < pr.n(); ++i) {
     lin.A.emplace_back();

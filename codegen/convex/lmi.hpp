@@ -17,6 +17,8 @@ struct Linear {
 // A, B from the file, or the Jacobians of f and g at x = 0 with p at the
 // centre of its box.
 Linear linearize(const Problem& pr);
+// The same at the parameter values p (one per parameter of the file).
+Linear linearize_at(const Problem& pr, const std::vector<Rational>& p);
 
 struct LmiCheck {  // independent of the solver, on K and P as emitted
   double max_real_eig = 0;   // of A + B K

@@ -135,6 +135,28 @@ void read_lmi(const ordered_json& j, Problem& pr) {
   }
 }
 
+// "performance": {"Bw": n x nw, "C": nz x n, "D": nz x m} (spec 2.1).
+void read_performance(const ordered_json& j, Problem& pr) {
+  if (!j.contains("performance")) return;
+  const auto& p = j.at("performance");
+  if (!p.is_object()) throw InputError("performance: must be an object with Bw, C and D");
+  check_keys(p, "performance", {"Bw", "C", "D"});
+  for (const char* k : {"Bw", "C", "D"})
+    if (!p.contains(k)) throw InputError(fmt::format("performance.{}: missing", k));
+  const auto cols = [&](const char* k) {
+    const auto& M = p.at(k);
+    return M.is_array() && !M.empty() && M[0].is_array() ? M[0].size() : std::size_t{0};
+  };
+  const auto rows = [&](const char* k) { return p.at(k).is_array() ? p.at(k).size() : std::size_t{0}; };
+  if (cols("Bw") == 0) throw InputError("performance.Bw: must be n rows of at least one number");
+  if (rows("C") == 0) throw InputError("performance.C: must be at least one row of n numbers");
+  Performance perf;
+  perf.Bw = read_matrix(p.at("Bw"), "performance.Bw", pr.n(), cols("Bw"));
+  perf.C = read_matrix(p.at("C"), "performance.C", rows("C"), pr.n());
+  perf.D = read_matrix(p.at("D"), "performance.D", rows("C"), pr.m());
+  pr.performance = perf;
+}
+
 }  // namespace
 
 void read_density(const ordered_json& j, Problem& pr, const GiNaC::symtab& table);
@@ -152,7 +174,7 @@ std::vector<std::string> Problem::xp_names() const {
 }
 
 Problem parse_problem(const ordered_json& j) {
-  check_keys(j, "", {"name", "states", "inputs", "parameters", "f", "g", "h", "density", "lmi", "simulate"});
+  check_keys(j, "", {"name", "states", "inputs", "parameters", "f", "g", "h", "density", "lmi", "performance", "simulate"});
   Problem pr;
   pr.raw = j;
   pr.name = controller_name(j);
@@ -167,6 +189,7 @@ Problem parse_problem(const ordered_json& j) {
   read_dynamics(j, pr, table);
   check_origin(pr);
   read_lmi(j, pr);
+  read_performance(j, pr);
   if (j.contains("density")) read_density(j.at("density"), pr, table);
   return pr;
 }

@@ -32,6 +32,12 @@ struct LmiData {
   std::optional<std::vector<std::vector<Rational>>> A, B;
 };
 
+// The performance channel x' = A x + Bw w + B u, z = C x + D u (spec 2.1,
+// H2 and H-infinity): Bw n x nw, C nz x n, D nz x m.
+struct Performance {
+  std::vector<std::vector<Rational>> Bw, C, D;
+};
+
 struct Problem {
   std::string name;
   std::vector<std::string> states, inputs;
@@ -42,6 +48,7 @@ struct Problem {
   GiNaC::ex h = 1;
   std::optional<Density> density;
   LmiData lmi;
+  std::optional<Performance> performance;
   nlohmann::ordered_json raw;  // the file as read
   std::vector<std::string> f_text, h_text;
   std::vector<std::vector<std::string>> g_text;

@@ -1,0 +1,180 @@
+#!/usr/bin/env bash
+# The LMI designs of docs/convex.md (spec convex-synthesis.md 2.1), each
+# checked here independently of tfgen: min-gain with a decay on the thesis's
+# pendulum (poles by numpy, ||K|| against the thesis's 464), pole regions
+# (disk and sector where the half-plane alone leaves poles outside), H2
+# against the LQR optimum (SciPy's Riccati solver), H-infinity against the
+# closed loop's norm and the smallest achievable gamma (bisection on the
+# full-information Riccati equation), robust over a box, an input bound.
+set -u
+tfgen=$1; src=$2
+py=/usr/bin/python3
+ex=$src/examples/convex
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fails=0
+ok() { echo "ok: $*"; }
+bad() { echo "FAIL: $*"; fails=$((fails+1)); }
+run() {  # run NAME ARGS...: tfgen lmi ARGS --out $tmp/NAME, exit 0 expected
+  local name=$1; shift
+  if "$tfgen" lmi "$@" --out "$tmp/$name" >"$tmp/$name.txt" 2>&1; then return 0; fi
+  bad "$name: tfgen lmi $* failed: $(tail -3 "$tmp/$name.txt")"; return 1
+}
+
+# --- min-gain with decay 1 on the pendulum: every pole left of -1, ||K|| < 464 ---
+if run mg "$ex/pendulum.json" --objective min-gain --decay 1; then
+  $py - "$tmp/mg/pendulum.json" <<'PY' && ok "min-gain --decay 1: poles < -1 (numpy), ||K|| < 464" || bad "min-gain pendulum"
+import json, sys, numpy as np
+from fractions import Fraction as Fr
+m = json.load(open(sys.argv[1]))
+K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
+# A, B of Example 6.1 (the Jacobians of the file at 0), independently of tfgen
+d = 7/100 - 1/400
+A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
+B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+ev = np.linalg.eigvals(A + B @ K)
+nk = np.linalg.norm(K, 2)
+print("||K|| =", nk, "poles", ev)
+assert max(ev.real) < -1, ev
+assert nk < 464, nk
+assert m["design"]["objective"] == "min-gain" and m["certificate"]["certified"] == "exact"
+assert abs(m["norm_K"] - nk) < 1e-6 * nk
+PY
+  grep -q "exact LDL^T: holds" "$tmp/mg.txt" || bad "min-gain: no exact certificate"
+fi
+# the default objective is min-gain with the file's decay
+if run def "$ex/pendulum.json" && grep -q "objective min-gain" "$tmp/def.txt"; then ok "default objective min-gain"; else bad "default objective"; fi
+
+# --- regions: the half-plane alone leaves poles outside the disk and the sector; the intersection does not ---
+HP=halfplane:1; REG="halfplane:1,disk:1:9,sector:45"
+if run hp "$ex/pendulum.json" --region $HP && run reg "$ex/pendulum.json" --region "$REG"; then
+  $py - "$tmp/hp/pendulum.json" "$tmp/reg/pendulum.json" <<'PY' && ok "regions: $REG puts every pole inside, $HP alone does not (numpy)" || bad "regions"
+import json, sys, numpy as np
+from fractions import Fraction as Fr
+d = 7/100 - 1/400
+A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
+B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+def poles(f):
+    K = np.array([[float(Fr(v)) for v in row] for row in json.load(open(f))["controller"]["K_exact"]])
+    return np.linalg.eigvals(A + B @ K)
+def inside(s):  # Re s < -1, |s + 1| < 9, damping >= cos 45
+    return s.real < -1 and abs(s + 1) < 9 and abs(s.imag) < -s.real
+hp, reg = poles(sys.argv[1]), poles(sys.argv[2])
+print("half-plane:", hp, "region:", reg)
+assert all(s.real < -1 for s in hp) and not all(inside(s) for s in hp), hp
+assert all(inside(s) for s in reg), reg
+PY
+fi
+
+# --- H2 on a problem with C'D = 0: the LQR optimum (SciPy's Riccati solver) ---
+if run h2 "$ex/h2_plant.json" --objective h2; then
+  $py - "$tmp/h2/h2_plant.json" <<'PY' && ok "h2: the LMI optimum's H2 norm equals the LQR's (SciPy Riccati) to 1e-4" || bad "h2 against LQR"
+import json, sys, numpy as np
+from fractions import Fraction as Fr
+from scipy.linalg import solve_continuous_are, solve_continuous_lyapunov
+m = json.load(open(sys.argv[1]))
+A = np.array([[0, 1, 0], [0, 0, 1], [1, 2, -1.0]]); B = np.array([[0], [0], [1.0]])
+Bw = np.eye(3); C = np.vstack([np.eye(3), np.zeros((1, 3))]); D = np.array([[0], [0], [0], [1.0]])
+X = solve_continuous_are(A, B, C.T @ C, D.T @ D)
+lqr = np.sqrt(np.trace(Bw.T @ X @ Bw))
+K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
+Acl = A + B @ K; Cz = C + D @ K
+G = solve_continuous_lyapunov(Acl, -Bw @ Bw.T)
+h2 = np.sqrt(np.trace(Cz @ G @ Cz.T))
+print("LQR", lqr, "LMI design", h2, "tfgen's Gramian", m["design"]["h2"], "LMI bound", m["design"]["bound"])
+assert abs(h2 - lqr) <= 1e-4 * lqr
+assert abs(m["design"]["h2"] - h2) <= 1e-8 * h2 and m["design"]["bound"] >= h2 * (1 - 1e-9)
+PY
+fi
+
+# --- H-infinity: gamma bounds the closed loop's norm, within 1 % of the smallest achievable ---
+if run hinf "$ex/h2_plant.json" --objective hinf; then
+  $py - "$tmp/hinf/h2_plant.json" <<'PY' && ok "hinf: gamma >= ||T_zw||_inf (frequency sweep), within 1 % of the optimum (Riccati bisection)" || bad "hinf"
+import json, sys, numpy as np
+from fractions import Fraction as Fr
+m = json.load(open(sys.argv[1]))
+A = np.array([[0, 1, 0], [0, 0, 1], [1, 2, -1.0]]); B = np.array([[0], [0], [1.0]])
+Bw = np.eye(3); C = np.vstack([np.eye(3), np.zeros((1, 3))]); D = np.array([[0], [0], [0], [1.0]])
+K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
+Acl = A + B @ K; Cz = C + D @ K
+assert max(np.linalg.eigvals(Acl).real) < 0
+w = np.concatenate([[0], np.logspace(-4, 4, 20000)])
+norm = max(np.linalg.svd(Cz @ np.linalg.solve(1j * x * np.eye(3) - Acl, Bw), compute_uv=False)[0] for x in w)
+gamma = m["design"]["bound"]
+# full information: gamma achievable iff A'X + XA + C'C - X(B (D'D)^-1 B' - Bw Bw'/g^2) X = 0 has a stabilising X >= 0
+def achievable(g):
+    R = B @ np.linalg.inv(D.T @ D) @ B.T - Bw @ Bw.T / g**2
+    H = np.block([[A, -R], [-C.T @ C, -A.T]])
+    ev, V = np.linalg.eig(H)
+    if min(abs(ev.real)) < 1e-9: return False
+    U = V[:, ev.real < 0]; X = np.real(U[3:] @ np.linalg.inv(U[:3]))
+    return bool(np.all(np.linalg.eigvalsh((X + X.T) / 2) >= -1e-9))
+lo, hi = 1e-6, 1e6
+for _ in range(200):
+    mid = np.sqrt(lo * hi)
+    lo, hi = (lo, mid) if achievable(mid) else (mid, hi)
+print("gamma", gamma, "closed-loop norm", norm, "tfgen's", m["design"]["hinf"], "optimum", hi)
+assert norm <= gamma and m["design"]["hinf"] <= gamma
+assert abs(m["design"]["hinf"] - norm) <= 1e-4 * norm
+assert gamma <= 1.01 * hi
+PY
+fi
+
+# --- robust: the centre design fails at a vertex of the box, the robust one holds at every vertex and on a grid ---
+if run centre "$ex/pendulum_box.json" && run robust "$ex/pendulum_box.json" --robust; then
+  grep -q "^vertex .*fails$" "$tmp/centre.txt" || bad "robust: the centre design holds at every vertex (the test shows nothing)"
+  grep -q "^vertex .*fails$" "$tmp/robust.txt" && bad "robust: a vertex fails: $(grep fails "$tmp/robust.txt")"
+  $py - "$tmp/centre/pendulum_box.json" "$tmp/robust/pendulum_box.json" <<'PY' && ok "robust: the centre design leaves the box's decay 0.5, the robust one holds on a 9x9 grid (numpy)" || bad "robust"
+import json, sys, numpy as np
+from fractions import Fraction as Fr
+def K(f): return np.array([[float(Fr(v)) for v in row] for row in json.load(open(f))["controller"]["K_exact"]])
+d = 7/100 - 1/400
+def AB(a, b):
+    A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, a*20601/20000/d, 0]])
+    return A, np.array([[0], [b/30/d], [0], [-b/20/d]])
+def worst(k):
+    return max(max(np.linalg.eigvals(A + B @ k).real) for A, B in (AB(a, b) for a in np.linspace(0.5, 1.5, 9) for b in np.linspace(0.6, 1.4, 9)))
+wc, wr = worst(K(sys.argv[1])), worst(K(sys.argv[2]))
+print("largest Re eig on the box: centre design", wc, "robust", wr)
+assert wc > -0.5 and wr < -0.5
+m = json.load(open(sys.argv[2]))["design"]
+assert m["robust"] and m["affine_in_p"] and m["grid"]["outside"] == 0 and all(v["holds"] for v in m["vertices"])
+PY
+fi
+
+# --- input bound: |u| <= 3 from the thesis's x0 (linear closed loop simulated by SciPy), where the
+# min-gain design without the bound (the default run above) goes past 3 ---
+X0=0.1,-2,0.2,-0.4
+if run ub "$ex/pendulum.json" --decay 0 --umax 3 --x0 $X0; then
+  $py - "$tmp/ub/pendulum.json" "$tmp/def/pendulum.json" "$X0" <<'PY' && ok "umax 3: simulated |u| from x0 stays under 3, the unbounded design's does not (SciPy expm)" || bad "umax"
+import json, sys, numpy as np
+from fractions import Fraction as Fr
+from scipy.linalg import expm
+def K(f): return np.array([[float(Fr(v)) for v in row] for row in json.load(open(f))["controller"]["K_exact"]])
+m = json.load(open(sys.argv[1]))
+x0 = np.array([float(v) for v in sys.argv[3].split(",")])
+d = 7/100 - 1/400
+A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
+B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+def peak(k): return max(abs((k @ expm((A + B @ k) * t) @ x0)[0]) for t in np.linspace(0, 40, 4001))
+ub, free = peak(K(sys.argv[1])), peak(K(sys.argv[2]))
+print("max |u| from x0: bounded design", ub, "(ellipsoid bound", m["design"]["u_peak"], "), unbounded", free)
+assert ub <= 3 and free > 3 and m["design"]["u_peak"] <= 3 * (1 + 1e-6) and m["design"]["x0_level"] <= 1 + 1e-6
+PY
+fi
+
+# --- bad input: one line naming the option, nothing written ---
+for args in "--objective fastest" "--region disk:1" "--region sector:95" "--umax 5" "--umax 5 --x0 1,2" "--robust" \
+            "--objective h2" "--objective min-gain --gain-bound 3"; do
+  # shellcheck disable=SC2086
+  "$tfgen" lmi "$ex/pendulum.json" $args --out "$tmp/badout" >"$tmp/bad.txt" 2>"$tmp/bad.err"; rc=$?
+  opt=${args%% *}
+  if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/bad.err")" -eq 1 ] && grep -q -- "^tfgen: error: .*--" "$tmp/bad.err" && [ ! -e "$tmp/badout" ]
+  then ok "bad input '$args': exit 2, one line"; else bad "bad input '$args': rc=$rc $(cat "$tmp/bad.err")"; fi
+done
+# infeasible: not established, with what was tried
+"$tfgen" lmi "$ex/pendulum.json" --region "halfplane:5,disk:1:2" --out "$tmp/inf" >"$tmp/inf.txt" 2>"$tmp/inf.err"; rc=$?
+if [ $rc -eq 3 ] && grep -q "^tfgen: not established: .*objective min-gain.*region disk:1:2" "$tmp/inf.err" && ! grep -q "does not exist" "$tmp/inf.err"
+then ok "infeasible regions: not established, exit 3, says what was tried"; else bad "infeasible: rc=$rc $(cat "$tmp/inf.err")"; fi
+
+[ $fails -eq 0 ] && echo "all lmi design tests passed" || echo "$fails lmi design test(s) FAILED"
+exit $((fails > 0))
