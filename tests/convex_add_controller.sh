@@ -66,7 +66,7 @@ d = json.load(open(sys.argv[1])); d["name"] = "unc"; d["f"] = ["x1", "0"]; d["de
 d["density"]["c"]["degrees"] = [1]; json.dump(d, open(sys.argv[2], "w"))   # x1' = x1 is not controllable
 # numerical only: K with ||K|| ~ 1e16 whose Lyapunov inequality fails exactly (tests/convex_verdicts.sh;
 # sos no longer writes a numerical-only controller: it ends not established before writing)
-d = json.load(open(sys.argv[3])); d["lmi"]["decay"] = 10000; json.dump(d, open(sys.argv[4], "w"))
+d = json.load(open(sys.argv[3])); d["lmi"]["decay"] = 10000; d["lmi"]["objective"] = "feasibility"; json.dump(d, open(sys.argv[4], "w"))
 PY
 build unc "$tmp/unc.json"
 if [ $brc -ne 0 ] && tr '\n' ' ' <"$tmp/blog" | tr -s ' ' | grep -q "tfgen_add_controller(unc): no certified controller (tfgen: not established)" \

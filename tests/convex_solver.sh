@@ -35,11 +35,11 @@ if [ $rc -eq 0 ] && grep -q "^controller: from .*c of degree at most" "$tmp/d12.
    && "$tfgen" sos --certificate "$tmp/d12/ex6_4.certificate.json" >/dev/null; then ok "degrees 1..12, alpha 7: retried at lower degrees, certified exactly"
 else bad "degrees 1..12: rc=$rc $(grep -v '^G\|^l1\|^retried' "$tmp/d12.txt" | tail -4)"; fi
 
-# --- LMI: decay 20 on the pendulum (scaled and re-centred), and decay 200 (||K|| ~ 1e7: the double eigenvalue
+# --- LMI: the feasibility solve with decay 20 on the pendulum (scaled and re-centred), and decay 200 (||K|| ~ 1e7: the double eigenvalue
 # checks miss by rounding, the exact LDL^T certifies), checked exactly here: Routh-Hurwitz on
 # det(sI - (A + BK + lam I)) in rationals, A and B the exact Jacobians ---
 for lam in 20 200; do
-if "$tfgen" lmi "$src/examples/convex/pendulum.json" --decay $lam --out "$tmp/l$lam" >"$tmp/l$lam.txt" 2>&1 && grep -q "exact LDL^T: holds" "$tmp/l$lam.txt"
+if "$tfgen" lmi "$src/examples/convex/pendulum.json" --objective feasibility --decay $lam --out "$tmp/l$lam" >"$tmp/l$lam.txt" 2>&1 && grep -q "exact LDL^T: holds" "$tmp/l$lam.txt"
 then ok "lmi pendulum --decay $lam: certified, exit 0"; else bad "lmi decay $lam: $(tail -2 "$tmp/l$lam.txt")"; fi
 $py - "$tmp/l$lam/pendulum.json" $lam <<'PY' && ok "decay $lam: every pole of A+BK left of -$lam (exact Routh-Hurwitz)" || bad "decay $lam: exact pole check"
 import json, sys

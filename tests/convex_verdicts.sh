@@ -127,7 +127,7 @@ verdict 2 "^tfgen: error: --certificate is empty \(give a certificate file\)" so
 # exactly (pivot 3 negative).
 $py - "$ex/pendulum.json" "$tmp/p10k.json" <<'PY'
 import json, sys
-d = json.load(open(sys.argv[1])); d["lmi"]["decay"] = 10000; json.dump(d, open(sys.argv[2], "w"))
+d = json.load(open(sys.argv[1])); d["lmi"]["decay"] = 10000; d["lmi"]["objective"] = "feasibility"; json.dump(d, open(sys.argv[2], "w"))
 PY
 "$tfgen" lmi "$tmp/p10k.json" --out "$tmp/p10k" >"$tmp/p10k.txt" 2>"$tmp/p10k.err"; rc=$?
 if [ $rc -eq 3 ] && [ "$(wc -l <"$tmp/p10k.err")" -eq 1 ] \

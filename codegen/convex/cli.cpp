@@ -200,7 +200,8 @@ int run_lmi(int argc, char** argv) {
   if (cln::minusp(decay)) throw InputError("--decay: must be >= 0");
   if (gb->count() && !(a.gain_bound > 0 && std::isfinite(a.gain_bound)))
     throw InputError("--gain-bound: must be a finite number > 0");
-  const DesignOptions o = design_options(pr, a, decay, ob->count() > 0);
+  if (!ob->count() && !pr.lmi.objective.empty()) a.objective_text = pr.lmi.objective;  // the file's lmi.objective
+  const DesignOptions o = design_options(pr, a, decay, ob->count() > 0 || !pr.lmi.objective.empty());
   // Today's feasibility solve (re-centred, with --gain-bound) unless a design of spec 2.1 is asked.
   const bool plain = o.objective == Objective::Feasibility && o.regions.empty() && !o.robust && o.umax == 0;
   DesignResult d;
@@ -237,7 +238,7 @@ int run_lmi(int argc, char** argv) {
   write_files(a.out, f);
   for (const auto& [name, text] : f.files) std::printf("wrote %s/%s\n", a.out.c_str(), name.c_str());
   if (!d.ok)  // certified only when every check after the solve holds (exactly, where it is the Lyapunov inequality)
-    throw NotEstablished("the synthesised K has no certificate (numerical only: " +
+    throw NotEstablished("the synthesised K has no exact certificate (numerical only: " +
                          (d.why.empty() ? std::string("the eigenvalue checks fail") : d.why) +
                          "); its files are written, marked numerical");
   return 0;

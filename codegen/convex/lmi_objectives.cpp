@@ -19,7 +19,9 @@ namespace {
 
 using Eigen::MatrixXd;
 constexpr double kEps = 1e-7;        // the margin of a strict inequality (scaled problem)
-constexpr double kQmax = 1e3;        // the condition number allowed to Q
+// min-gain: Q <= qmax I, qmax the first of these with a solution (the condition number allowed to Q;
+// a larger one for a faster decay).
+constexpr double kQmax[] = {1e3, 1e6, 1e9};
 constexpr double kMinMargin = 1e-7;  // feasibility: the margin t that counts as found
 
 struct Scaled {
@@ -114,7 +116,7 @@ void add_input_bound(LmiProgram& pg, const DesignOptions& o) {
                          }, "umax"});
 }
 
-LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m) {
+LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m, double qmax) {
   LmiProgram pg;
   pg.n = n, pg.m = m;
   const bool fz = o.objective == Objective::Feasibility, bounded = o.umax > 0;
@@ -132,7 +134,7 @@ LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m) {
     // keeps the optimum attained and the SDP well posed.
     double x0sq = 0;
     for (double x : o.x0) x0sq += x * x;
-    const double cap = kQmax * std::max(1.0, x0sq);  // the scale of Q: I, or x0 x0^T with the input bound
+    const double cap = qmax * std::max(1.0, x0sq);  // the scale of Q: I, or x0 x0^T with the input bound
     if (o.objective == Objective::MinGain)
       pg.blocks.push_back({[=](const LmiVars& v) { return MatrixXd(cap * I_(v.Q.rows()) - v.Q); }, "Q capped"});
   }
@@ -233,14 +235,21 @@ DesignResult design_lmi(const Problem& pr, const DesignOptions& o) {
     sc.Bw = eigen_of(pr.performance->Bw) / sc.sigma;
     sc.C = eigen_of(pr.performance->C), sc.D = eigen_of(pr.performance->D);
   }
-  const LmiProgram pg = program(sc, o, n, m);
-  const Sdp s = pg.sdp();
   LmiResult& b = r.base;
   b.lin = plants.front().lin;
   if (o.robust) b.lin = linearize(pr);
   b.decay = o.decay;
-  b.sizes = size_text(s);
-  b.sdp = solve_sdp(s);
+  LmiProgram pg;
+  std::string caps;
+  for (double qmax : kQmax) {
+    pg = program(sc, o, n, m, qmax);
+    const Sdp s = pg.sdp();
+    b.sizes = size_text(s);
+    b.sdp = solve_sdp(s);
+    caps += fmt::format("{}{:g}", caps.empty() ? "" : ", ", qmax);
+    if (solved(b.sdp.status) || o.objective != Objective::MinGain) break;
+  }
+  if (o.objective == Objective::MinGain) b.sizes = "Q <= c I for c = " + caps + "; " + b.sizes;
   if (!solved(b.sdp.status))
     throw NotEstablished(fmt::format("lmi: no state feedback found: the SDP solver reports {} (no proof that none "
                                      "exists; tried {})", status_text(b.sdp.status), tried(o, plants.size(), b.sizes)));

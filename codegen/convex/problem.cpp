@@ -123,7 +123,14 @@ std::vector<std::vector<Rational>> read_matrix(const ordered_json& j, const std:
 void read_lmi(const ordered_json& j, Problem& pr) {
   if (!j.contains("lmi")) return;
   const auto& l = j.at("lmi");
-  check_keys(l, "lmi", {"decay", "A", "B"});
+  check_keys(l, "lmi", {"decay", "objective", "A", "B"});
+  if (l.contains("objective")) {
+    const auto& ob = l.at("objective");
+    static const std::set<std::string> known{"min-gain", "feasibility", "h2", "hinf"};
+    if (!ob.is_string() || !known.count(ob.get<std::string>()))
+      throw InputError("lmi.objective: must be \"min-gain\", \"feasibility\", \"h2\" or \"hinf\"");
+    pr.lmi.objective = ob.get<std::string>();
+  }
   if (l.contains("decay")) {
     pr.lmi.decay = rational_of(text_of(l.at("decay"), "lmi.decay"), "lmi.decay");
     if (cln::minusp(pr.lmi.decay)) throw InputError("lmi.decay: must be >= 0");

@@ -29,6 +29,7 @@ struct Density {  // rho = a / b^alpha, rho u = c / b^alpha (6.3.5)
 
 struct LmiData {
   Rational decay = 0;  // lambda of spec section 2
+  std::string objective;  // "min-gain", "feasibility", "h2", "hinf"; empty: min-gain (tfgen lmi --objective)
   std::optional<std::vector<std::vector<Rational>>> A, B;
 };
 
