@@ -23,7 +23,7 @@ fig=$docs/figures
 ex=examples/convex
 mkdir -p "$out/ctl" "$fig"
 for e in ex6_4 ex6_5 ex7_3; do "$tfgen" sos "$ex/$e.json" --out "$out/ctl/$e" >/dev/null; done
-"$tfgen" lmi "$ex/pendulum.json" --out "$out/ctl/pendulum" >/dev/null
+"$tfgen" lmi "$ex/pendulum.json" --objective feasibility --out "$out/ctl/pendulum" >/dev/null
 
 run() {  # NAME tfsim-state arguments...
   local name=$1; shift

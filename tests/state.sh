@@ -16,7 +16,7 @@ bad() { echo "FAIL: $*"; fails=$((fails+1)); }
 q() { $py -c "import json,sys; s=json.load(open('$1')); sys.exit(0 if ($2) else 1)"; }
 
 for e in ex6_4 ex6_5 ex7_3; do "$tfgen" sos "$ex/$e.json" --out "$tmp/$e" >/dev/null || bad "tfgen sos $e"; done
-"$tfgen" lmi "$ex/pendulum.json" --out "$tmp/pendulum" >/dev/null || bad "tfgen lmi pendulum"
+"$tfgen" lmi "$ex/pendulum.json" --objective feasibility --out "$tmp/pendulum" >/dev/null || bad "tfgen lmi pendulum"
 
 # Figure 6.5: Example 6.4 from (5, -5) converges, G > 0 along the run (its slow mode -0.29 +- 1.07i needs 40 s to 1e-3)
 "$tfsim" state "$ex/ex6_4.json" --controller "$tmp/ex6_4/ex6_4.hpp" --x0 5,-5 --t-end 40 --out "$tmp/r64" --quiet \
