@@ -141,6 +141,27 @@ assert m["robust"] and m["affine_in_p"] and m["grid"]["outside"] == 0 and all(v[
 PY
 fi
 
+# not affine in p (a^2 on the gravity term): the vertices are a heuristic, the grid is the check
+$py - "$ex/pendulum_box.json" "$tmp/sq.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["name"] = "pendulum_sq"; d["parameters"] = {"a": [0.8, 1.2], "b": [0.8, 1.2]}
+d["f"][3] = d["f"][3].replace("a*20601", "a^2*20601"); json.dump(d, open(sys.argv[2], "w"))
+PY
+if run sq "$tmp/sq.json" --robust && grep -q "not affine in p: the vertices are a heuristic): 0 with a pole outside" "$tmp/sq.txt"; then
+  $py - "$tmp/sq/pendulum_sq.json" <<'PY' && ok "robust, not affine in p: said so, every pole of a 9x9 grid left of -0.5 (numpy)" || bad "robust not affine"
+import json, sys, numpy as np
+from fractions import Fraction as Fr
+m = json.load(open(sys.argv[1]))
+K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
+d = 7/100 - 1/400
+worst = max(max(np.linalg.eigvals(np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, a*a*20601/20000/d, 0]])
+                                  + np.array([[0], [b/30/d], [0], [-b/20/d]]) @ K).real)
+            for a in np.linspace(0.8, 1.2, 9) for b in np.linspace(0.8, 1.2, 9))
+print("largest Re eig on the box", worst)
+assert worst < -0.5 and m["design"]["affine_in_p"] is False and m["design"]["grid"]["outside"] == 0
+PY
+else bad "robust not affine: $(grep grid "$tmp/sq.txt")"; fi
+
 # --- input bound: |u| <= 3 from the thesis's x0 (linear closed loop simulated by SciPy), where the
 # min-gain design without the bound (the default run above) goes past 3 ---
 X0=0.1,-2,0.2,-0.4
