@@ -121,7 +121,8 @@ DesignOptions design_options(const Problem& pr, const LmiArgs& a, const Rational
 
 void print_design(const Problem& pr, const DesignOptions& o, const DesignResult& d) {
   std::printf("objective %s: ", objective_name(o.objective));
-  if (o.objective == Objective::MinGain) std::printf("||L|| <= %.6g (the LMI's bound on ||K||)\n", d.bound);
+  if (o.objective == Objective::MinGain)
+    std::printf("||L|| <= %.6g%s\n", d.bound, o.umax > 0 ? "" : " (with Q >= I, the LMI's bound on ||K||)");
   else if (o.objective == Objective::H2) std::printf("||T_zw||_2 <= %.8g (LMI); %.8g (Gramian, independent)\n", d.bound, d.h2);
   else if (o.objective == Objective::Hinf) std::printf("||T_zw||_inf < %.8g (LMI); %.8g (Hamiltonian bisection, independent)\n", d.bound, d.hinf);
   else std::printf("margin %.3g\n", d.base.margin);
