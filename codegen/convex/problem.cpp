@@ -123,7 +123,14 @@ std::vector<std::vector<Rational>> read_matrix(const ordered_json& j, const std:
 void read_lmi(const ordered_json& j, Problem& pr) {
   if (!j.contains("lmi")) return;
   const auto& l = j.at("lmi");
-  check_keys(l, "lmi", {"decay", "A", "B"});
+  check_keys(l, "lmi", {"decay", "objective", "A", "B"});
+  if (l.contains("objective")) {
+    const auto& ob = l.at("objective");
+    static const std::set<std::string> known{"min-gain", "feasibility", "h2", "hinf"};
+    if (!ob.is_string() || !known.count(ob.get<std::string>()))
+      throw InputError("lmi.objective: must be \"min-gain\", \"feasibility\", \"h2\" or \"hinf\"");
+    pr.lmi.objective = ob.get<std::string>();
+  }
   if (l.contains("decay")) {
     pr.lmi.decay = rational_of(text_of(l.at("decay"), "lmi.decay"), "lmi.decay");
     if (cln::minusp(pr.lmi.decay)) throw InputError("lmi.decay: must be >= 0");
@@ -133,6 +140,28 @@ void read_lmi(const ordered_json& j, Problem& pr) {
     pr.lmi.A = read_matrix(l.at("A"), "lmi.A", pr.n(), pr.n());
     pr.lmi.B = read_matrix(l.at("B"), "lmi.B", pr.n(), pr.m());
   }
+}
+
+// "performance": {"Bw": n x nw, "C": nz x n, "D": nz x m} (spec 2.1).
+void read_performance(const ordered_json& j, Problem& pr) {
+  if (!j.contains("performance")) return;
+  const auto& p = j.at("performance");
+  if (!p.is_object()) throw InputError("performance: must be an object with Bw, C and D");
+  check_keys(p, "performance", {"Bw", "C", "D"});
+  for (const char* k : {"Bw", "C", "D"})
+    if (!p.contains(k)) throw InputError(fmt::format("performance.{}: missing", k));
+  const auto cols = [&](const char* k) {
+    const auto& M = p.at(k);
+    return M.is_array() && !M.empty() && M[0].is_array() ? M[0].size() : std::size_t{0};
+  };
+  const auto rows = [&](const char* k) { return p.at(k).is_array() ? p.at(k).size() : std::size_t{0}; };
+  if (cols("Bw") == 0) throw InputError("performance.Bw: must be n rows of at least one number");
+  if (rows("C") == 0) throw InputError("performance.C: must be at least one row of n numbers");
+  Performance perf;
+  perf.Bw = read_matrix(p.at("Bw"), "performance.Bw", pr.n(), cols("Bw"));
+  perf.C = read_matrix(p.at("C"), "performance.C", rows("C"), pr.n());
+  perf.D = read_matrix(p.at("D"), "performance.D", rows("C"), pr.m());
+  pr.performance = perf;
 }
 
 }  // namespace
@@ -152,7 +181,7 @@ std::vector<std::string> Problem::xp_names() const {
 }
 
 Problem parse_problem(const ordered_json& j) {
-  check_keys(j, "", {"name", "states", "inputs", "parameters", "f", "g", "h", "density", "lmi", "simulate", "roa"});  // roa: read by tfgen roa
+  check_keys(j, "", {"name", "states", "inputs", "parameters", "f", "g", "h", "density", "lmi", "performance", "simulate", "roa"});  // roa: read by tfgen roa
   Problem pr;
   pr.raw = j;
   pr.name = controller_name(j);
@@ -167,6 +196,7 @@ Problem parse_problem(const ordered_json& j) {
   read_dynamics(j, pr, table);
   check_origin(pr);
   read_lmi(j, pr);
+  read_performance(j, pr);
   if (j.contains("density")) read_density(j.at("density"), pr, table);
   return pr;
 }

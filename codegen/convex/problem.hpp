@@ -29,7 +29,14 @@ struct Density {  // rho = a / b^alpha, rho u = c / b^alpha (6.3.5)
 
 struct LmiData {
   Rational decay = 0;  // lambda of spec section 2
+  std::string objective;  // "min-gain", "feasibility", "h2", "hinf"; empty: min-gain (tfgen lmi --objective)
   std::optional<std::vector<std::vector<Rational>>> A, B;
+};
+
+// The performance channel x' = A x + Bw w + B u, z = C x + D u (spec 2.1,
+// H2 and H-infinity): Bw n x nw, C nz x n, D nz x m.
+struct Performance {
+  std::vector<std::vector<Rational>> Bw, C, D;
 };
 
 struct Problem {
@@ -42,6 +49,7 @@ struct Problem {
   GiNaC::ex h = 1;
   std::optional<Density> density;
   LmiData lmi;
+  std::optional<Performance> performance;
   nlohmann::ordered_json raw;  // the file as read
   std::vector<std::string> f_text, h_text;
   std::vector<std::vector<std::string>> g_text;
