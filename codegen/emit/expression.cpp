@@ -69,9 +69,12 @@ GiNaC::ex read_expression(const std::string& text, const GiNaC::symtab& table, c
       throw InputError(key + ": cannot parse '" + text + "' (empty parentheses)");
   }
   const std::string exact = exact_decimals(text, key);
+  const bool bounded = check_expression_size(text, exact, table, key);
   GiNaC::parser reader(table, true);
   try {
-    return reader(exact);
+    const GiNaC::ex e = reader(exact);
+    if (!bounded) throw std::runtime_error("unbounded");  // never seen: the skeleton reads what the parser reads
+    return e;
   } catch (const GiNaC::pole_error& e) {  // GiNaC evaluates as it reads: 1/0, log(0)
     if (std::string(e.what()).find("division by zero") != std::string::npos)
       throw InputError(key + ": '" + text + "' divides by zero");

@@ -17,7 +17,19 @@ std::string exact_decimals(const std::string& text, const std::string& key);
 // "KEY: ..." for an undeclared symbol (`declared` says which symbols there
 // are, e.g. "the states and theta"; "" when the caller's table varies), a
 // division by zero, or text that is not an expression.
+//
+// Every expression is bounded before GiNaC computes anything
+// (expression_size.cpp): at most degree 200 and 10000 terms when expanded
+// (a function call counted as one variable), numbers of at most 65536 bits,
+// parentheses and signs at most 200 deep, exponents numbers, and only the
+// elementary functions (sin, cos, tan, exp, log, sinh, cosh, tanh, their
+// inverses, abs, step, csgn; sqrt is a power); InputError "KEY: ..." past them.
 GiNaC::ex read_expression(const std::string& text, const GiNaC::symtab& table, const std::string& key,
                           const std::string& declared);
+
+// The bound above for `text` (`exact`: exact_decimals(text)); false when
+// the text is not an expression (read_expression reports why).
+bool check_expression_size(const std::string& text, const std::string& exact, const GiNaC::symtab& table,
+                           const std::string& key);
 
 }  // namespace tfgen
