@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <cln/float.h>
 #include <cln/real.h>
 
 #include <algorithm>
@@ -14,14 +15,25 @@
 namespace tfgen::convex {
 namespace {
 
-Rational to_rational(const GiNaC::ex& e, const std::string& what) {
-  const GiNaC::ex v = GiNaC::normal(e);
-  if (GiNaC::is_a<GiNaC::numeric>(v) && GiNaC::ex_to<GiNaC::numeric>(v).is_rational())
-    return cln::the<cln::cl_RA>(GiNaC::ex_to<GiNaC::numeric>(v).to_cl_N());
-  const GiNaC::ex d = GiNaC::evalf(v);
-  if (!GiNaC::is_a<GiNaC::numeric>(d) || !GiNaC::ex_to<GiNaC::numeric>(d).is_real())
-    throw InputError(what + ": the linearisation at the origin is not a real number");
-  return exact(GiNaC::ex_to<GiNaC::numeric>(d).to_double());
+// num / den at `at`, a Jacobian entry at the origin, as an exact rational
+// (rounded to a double when it is not rational, e.g. sin(1)).
+Rational to_rational(const GiNaC::ex& num, const GiNaC::ex& den, const GiNaC::exmap& at, const std::string& what) {
+  double x = 0;
+  try {
+    const GiNaC::ex v = GiNaC::normal(num.subs(at) / den.subs(at));
+    if (GiNaC::is_a<GiNaC::numeric>(v) && GiNaC::ex_to<GiNaC::numeric>(v).is_rational())
+      return cln::the<cln::cl_RA>(GiNaC::ex_to<GiNaC::numeric>(v).to_cl_N());
+    const GiNaC::ex d = GiNaC::evalf(v);
+    if (!GiNaC::is_a<GiNaC::numeric>(d) || !GiNaC::ex_to<GiNaC::numeric>(d).is_real())
+      throw InputError(what + ": the linearisation at the origin is not a real number");
+    x = GiNaC::ex_to<GiNaC::numeric>(d).to_double();
+  } catch (const GiNaC::pole_error&) {  // h(0) = 0, or 1/x1 in f
+    throw InputError(what + ": the linearisation at the origin divides by zero");
+  } catch (const cln::floating_point_exception&) {  // exp(10^10)
+    throw InputError(what + ": the linearisation at the origin is beyond the floating-point range");
+  }
+  if (!std::isfinite(x)) throw InputError(what + ": the linearisation at the origin is beyond the range of doubles");
+  return exact(x);
 }
 
 Eigen::MatrixXd to_eigen(const RatMatrix& M) {
@@ -60,14 +72,14 @@ Linear linearize(const Problem& pr) {
   for (const auto& s : pr.x) at[s] = 0;
   for (std::size_t k = 0; k < pr.q(); ++k)
     at[pr.p[k]] = GiNaC::numeric((pr.parameters[k].lo + pr.parameters[k].hi) / 2);
-  const GiNaC::ex h0 = pr.h.subs(at);  // f = f~/h, g = g~/h (6.3.6) with f~(0) = 0: the Jacobians are f~'(0)/h(0), g~(0)/h(0)
+  const GiNaC::ex& h = pr.h;  // f = f~/h, g = g~/h (6.3.6) with f~(0) = 0: the Jacobians are f~'(0)/h(0), g~(0)/h(0)
   for (std::size_t i = 0; i < pr.n(); ++i) {
     lin.A.emplace_back();
     for (std::size_t j = 0; j < pr.n(); ++j)
-      lin.A[i].push_back(to_rational(pr.f[i].diff(pr.x[j]).subs(at) / h0, fmt::format("f[{}]", i)));
+      lin.A[i].push_back(to_rational(pr.f[i].diff(pr.x[j]), h, at, fmt::format("f[{}]", i)));
     lin.B.emplace_back();
     for (std::size_t k = 0; k < pr.m(); ++k)
-      lin.B[i].push_back(to_rational(pr.g[i][k].subs(at) / h0, fmt::format("g[{}][{}]", i, k)));
+      lin.B[i].push_back(to_rational(pr.g[i][k], h, at, fmt::format("g[{}][{}]", i, k)));
   }
   return lin;
 }

@@ -145,6 +145,10 @@ Value value_at(const Problem& pr, const Point& at, const GiNaC::ex& e, const std
     return Evaluator(g, at)(root);
   } catch (const Singular& s) {
     throw InputError(fmt::format("{}: '{}' {}", key, shown, reason(g, s, pr, at.name)));
+  } catch (const cln::floating_point_exception& e) {  // exp(10^10): beyond even CLN's float range
+    const bool under = dynamic_cast<const cln::floating_point_underflow_exception*>(&e) != nullptr;
+    throw InputError(fmt::format("{}: '{}' cannot be evaluated at {} (its value {} the floating-point range)", key,
+                                 shown, at.name, under ? "underflows" : "overflows"));
   }
 }
 
