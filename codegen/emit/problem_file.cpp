@@ -31,9 +31,16 @@ nlohmann::ordered_json read_json_file(const std::string& path) {
   if (!is) throw InputError("cannot read problem file '" + path + "'");
   try {
     return nlohmann::ordered_json::parse(is);
+  } catch (const nlohmann::json::out_of_range& e) {  // 406: "number overflow parsing '1e400'"
+    const std::string why = e.what();
+    const auto q = why.find('\'');
+    throw InputError("'" + path + "' is not valid JSON: the number " + (q == std::string::npos ? "" : why.substr(q) + " ") +
+                     "is beyond the range of a double");
   } catch (const std::exception& e) {
     std::string why = e.what();
     if (const auto nl = why.find('\n'); nl != std::string::npos) why.resize(nl);
+    if (why.rfind("[json.exception.", 0) == 0 && why.find("] ") != std::string::npos)
+      why = why.substr(why.find("] ") + 2);  // the library's tag, not ours
     throw InputError("'" + path + "' is not valid JSON: " + why);
   }
 }
