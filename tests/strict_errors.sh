@@ -57,6 +57,15 @@ expect bad_state_name "states: 'sin' is std or a name <cmath>" '{"name": "bad", 
 expect damping_type 'damping: must be true or false' "{$good, \"phi\": [[\"x1\"], [\"0\"]], \"damping\": 1}"
 expect keyword_name "name: 'int' is a C/C++ keyword" '{"name": "int", "states": ["x1"], "theta": ["t"], "phi": [["x1"]]}'
 expect not_object 'must be a JSON object' '[1, 2]'
+# Bounded reading (every expression measured before GiNaC computes it) and
+# values beyond the floating-point range at x = 0: the key, not CLN's text.
+expect overflow_at_0 "phi\[1\]\[1\]: 'exp(exp(100)) + x1' cannot be evaluated at x = 0 (its value overflows" "{$good, \"phi\": [[\"exp(exp(100)) + x1\"], [\"0\"]]}"
+expect underflow_at_0 "phi\[1\]\[1\]: 'exp(-exp(100)) + x1' cannot be evaluated at x = 0 (its value underflows" "{$good, \"phi\": [[\"exp(-exp(100)) + x1\"], [\"0\"]]}"
+expect degree_9_9 "phi\[1\]\[1\]: 'x1\*(x1 + 1)^(9^9)' is too large to read: its degree is above 200" "{$good, \"phi\": [[\"x1*(x1 + 1)^(9^9)\"], [\"0\"]]}"
+expect huge_number "f\[2\]: 'x2\*7^(10^9)' is too large to read: it holds a number of more than 65536 bits" "{$good, \"f\": [\"0\", \"x2*7^(10^9)\"], \"phi\": [[\"x1\"], [\"0\"]]}"
+expect factorial "phi\[1\]\[1\]: 'factorial(10^7)\*x1': factorial is not a supported function" "{$good, \"phi\": [[\"factorial(10^7)*x1\"], [\"0\"]]}"
+expect deep_signs "phi\[1\]\[1\]: '- - - .*' nests parentheses or signs more than 200 deep" "{$good, \"phi\": [[\"$(printf -- '- %.0s' $(seq 300))x1\"], [\"0\"]]}"
+expect json_1e400 "is not valid JSON: the number '1e400' is beyond the range of a double" "{$good, \"phi\": [[\"x1\"], [1e400]]}"
 ok="{$good, \"phi\": [[\"x1\"], [\"0\"]]}"
 expect bad_step "--step 'midpoint' is not 'euler' or 'rk4'" "$ok" --step midpoint
 expect bad_lang "--lang 'fortran' is not 'cpp', 'c' or 'mex'" "$ok" --lang fortran
