@@ -212,6 +212,21 @@ TABLE
 printf '{"name": "ok", "states": ["x1", "x2"], "inputs": ["u"], "parameters": {"Pi": [0, 1]}, "f": ["x2", "0"], "g": [["0"], ["1"]]}\n' >"$tmp/c12.json"
 expect_error "c12.json: parameters: 'Pi' is a function or constant of the expression parser" lmi "$tmp/c12.json"
 expect_error "c1.json: name: 'int' is a C/C\+\+ keyword" sos "$tmp/c1.json"
+# Every expression measured before GiNaC computes it (docs/convex.md "Size
+# limits"), and a linearisation beyond the range of doubles: the key, never
+# a runaway or CLN's "floating point overflow".
+while read -r file f0 why; do
+  convex "$file.json" ok '"x1","x2"' '"u"' "\"$f0\""
+  expect_error "$file.json: f\[0\]: '.*' $why" sos "$tmp/$file.json"
+done <<'TABLE'
+size1 x2*(x1+1)^(9^9) is too large to read: its degree is above 200
+size2 x2*7^(10^9) is too large to read: it holds a number of more than 65536 bits
+size3 x2*(x1+x2+1)^150 is too large to read: its expansion has more than 10000 terms
+size4 x2*factorial(10^7) *: factorial is not a supported function
+size5 x2^x1 *: the exponent of a power must be a number
+TABLE
+convex overflow.json ok '"x1","x2"' '"u"' '"x2*exp(1000)"'
+expect_error "f\[0\]: the linearisation at the origin is beyond the range of doubles" lmi "$tmp/overflow.json"
 "$tfgen" analyze "$tmp/c4.json" >"$tmp/stdout" 2>"$tmp/stderr"; rc=$?  # analyze writes nothing (no --out)
 if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/stderr")" -eq 1 ] && grep -q "c4.json: states: 'double' is a C/C++ keyword" "$tmp/stderr"; then
   echo "ok: tfgen analyze c4.json -> $(cat "$tmp/stderr")"; else echo "FAIL: analyze c4.json rc=$rc $(cat "$tmp/stderr")"; fails=$((fails+1)); fi
