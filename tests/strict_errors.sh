@@ -66,6 +66,10 @@ expect huge_number "f\[2\]: 'x2\*7^(10^9)' is too large to read: it holds a numb
 expect factorial "phi\[1\]\[1\]: 'factorial(10^7)\*x1': factorial is not a supported function" "{$good, \"phi\": [[\"factorial(10^7)*x1\"], [\"0\"]]}"
 expect deep_signs "phi\[1\]\[1\]: '- - - .*' nests parentheses or signs more than 200 deep" "{$good, \"phi\": [[\"$(printf -- '- %.0s' $(seq 300))x1\"], [\"0\"]]}"
 expect json_1e400 "is not valid JSON: the number '1e400' is beyond the range of a double" "{$good, \"phi\": [[\"x1\"], [1e400]]}"
+# A constant the generated code's scalar cannot hold: not "inf" or "0.0" in the code.
+expect constant_1e400 "a constant of the generated code, about 1e400, is beyond the range of double (--scalar)" "{$good, \"phi\": [[\"x1*10^400\"], [\"0\"]]}"
+expect constant_1e-400 "a constant of the generated code, about 1e-400, is below the range of double (--scalar)" "{$good, \"phi\": [[\"x1*10^(-400)\"], [\"0\"]]}"
+expect constant_float "a constant of the generated code, about 1e40, is beyond the range of float (--scalar)" "{$good, \"phi\": [[\"x1*10^40\"], [\"0\"]]}" --scalar float
 ok="{$good, \"phi\": [[\"x1\"], [\"0\"]]}"
 expect bad_step "--step 'midpoint' is not 'euler' or 'rk4'" "$ok" --step midpoint
 expect bad_lang "--lang 'fortran' is not 'cpp', 'c' or 'mex'" "$ok" --lang fortran

@@ -1,6 +1,9 @@
 #include "emit/printer.hpp"
 
+#include "emit/numbers.hpp"
+
 #include <cln/float.h>
+#include <cln/integer.h>
 #include <cln/rational.h>
 #include <cln/real.h>
 #include <fmt/format.h>
@@ -21,13 +24,28 @@ std::string local_name(const std::string& slot) {
   return s;
 }
 
+namespace {
+
+// A constant the scalar type cannot hold (1e400 would print "inf", 1e-400
+// "0.0"): bad input naming the type, "about 1e400" from the digits alone.
+[[noreturn]] void out_of_range(const Rational& r, const std::string& type, bool large) {
+  const double e = (static_cast<double>(cln::integer_length(cln::numerator(cln::abs(r)))) -
+                    static_cast<double>(cln::integer_length(cln::denominator(r)))) * std::log10(2.0);
+  throw InputError(fmt::format("a constant of the generated code, about 1e{:.0f}, is {} the range of {} (--scalar)",
+                               e, large ? "beyond" : "below", type));
+}
+
+}  // namespace
+
 std::string literal(const Rational& r, const ScalarStyle& style) {
   std::string s;
   if (style.type == "float") {
     const float f = cln::float_approx(r);
+    if (!std::isfinite(f) || (f == 0 && !cln::zerop(r))) out_of_range(r, "float", !std::isfinite(f));
     s = fmt::format("{}", f);
   } else {
     const double d = cln::double_approx(r);
+    if (!std::isfinite(d) || (d == 0 && !cln::zerop(r))) out_of_range(r, "double", !std::isfinite(d));
     s = fmt::format("{}", d);
   }
   if (s.find_first_of(".en") == std::string::npos) s += ".0";
