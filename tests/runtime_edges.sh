@@ -180,6 +180,13 @@ check "not a terminal: nothing on stderr while it compiles (rc $?)" test ! -s "$
 rm -rf "$pc"
 TFSIM_PROGRESS_DELAY=0 timeout 300 script -qec "'$tfsim' ${one[*]} --cache '$pc' --out '$tmp/c2'" /dev/null >"$tmp/tty" 2>&1
 check "on a terminal: 'compiling tf_n1_m0: ... header, ..., N s so far'" grep -q 'compiling tf_n1_m0: .* header, .* s so far' "$tmp/tty"
+rm -rf "$pc"
+TFSIM_PROGRESS_DELAY=0 timeout 300 script -qec "'$tfsim' state '$ex/ex6_2.json' --x0 1,0 --t-end 0.1 --no-plots --cache '$pc' --out '$tmp/c3'" /dev/null >"$tmp/tty" 2>&1
+check "tfsim state on a terminal: 'compiling NAME: ... header, ..., N s so far'" grep -q 'compiling [a-z0-9_]*: .* header, .* s so far' "$tmp/tty"
+rm -rf "$pc"
+"$tfgen" strict "$src/examples/strict/kkk_x1sq.json" --out "$tmp/kkk" >/dev/null
+TFSIM_PROGRESS_DELAY=0 timeout 300 script -qec "'$tfsim' strict '$src/examples/strict/kkk_x1sq.json' --controller '$tmp/kkk/kkk_x1sq.hpp' --theta theta1=2 --reference sin:1,0.5 --t-end 0.1 --no-plots --cache '$pc' --out '$tmp/c4'" /dev/null >"$tmp/tty" 2>&1
+check "tfsim strict on a terminal: 'compiling kkk_x1sq: ... header, ..., N s so far'" grep -q 'compiling kkk_x1sq: .* header, .* s so far' "$tmp/tty"
 
 echo
 if [ "$fails" -eq 0 ]; then echo "all runtime edge checks passed"; else echo "$fails runtime edge check(s) FAILED"; fi

@@ -451,7 +451,7 @@ int state_main(int argc, char** argv, const ShardSet* merged) {
   app.add_flag("--quiet", a.quiet, "print nothing on success");
   app.add_option("--out", a.out, "output directory")->required();
   app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR, $XDG_CACHE_HOME/tfgen or ~/.cache/tfgen)");
-  app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
+  app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX, clang++ when installed, else c++)");
   if (const int rc = parse_command_line(app, argc, argv, "tfsim state"); rc >= 0) return rc;
   try {
     for (const char* o : {"--rtol", "--atol"})  // the one rule for options (cli/option_rules.hpp)

@@ -178,6 +178,7 @@ RunSettings run_settings(const Args& a) {
 Controller load(const std::string& header, const Args& a, const std::string& option) {
   CompileOptions co;
   co.cache_dir = a.cache, co.cxx = a.cxx;
+  co.progress = !a.quiet;  // a line while the compiler runs, on a terminal only
   try {
     return load_controller(header, co).controller;
   } catch (const BadInput&) {
@@ -346,7 +347,7 @@ int strict_main(int argc, char** argv) {
   app.add_flag("--quiet", a.quiet, "print nothing on success");
   app.add_option("--out", a.out, "output directory")->required();
   app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR, $XDG_CACHE_HOME/tfgen or ~/.cache/tfgen)");
-  app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
+  app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX, clang++ when installed, else c++)");
   if (const int rc = parse_command_line(app, argc, argv, "tfsim strict"); rc >= 0) return rc;
   for (const char* o : {"--kappa", "--rtol", "--atol", "--transient"}) a.given[o] = app.count(o) > 0;
   try {

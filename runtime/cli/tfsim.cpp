@@ -334,7 +334,7 @@ int tfsim_main(int argc, char** argv, const ShardSet* merged) {
                                      "`tfsim merge` (docs/scale-out.md)");
   app.add_option("--out", a.out, "output directory")->required();
   app.add_option("--cache", a.cache, "compile cache (default $TFGEN_CACHE_DIR, $XDG_CACHE_HOME/tfgen or ~/.cache/tfgen)");
-  app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX or c++)");
+  app.add_option("--cxx", a.cxx, "C++ compiler (default $TFGEN_CXX, $CXX, clang++ when installed, else c++)");
   if (const int rc = parse_command_line(app, argc, argv, "tfsim"); rc >= 0) return rc;
   if (tail->count() > 0) a.tail_from = tail_from;
   try {

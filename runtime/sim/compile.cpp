@@ -118,11 +118,22 @@ std::string shim_text(const std::string& name, bool tf_sizes, bool jacobian) {
                    : "");
 }
 
+// Whether `name` is an executable file in a directory of $PATH.
+bool on_path(const std::string& name) {
+  std::istringstream dirs(env("PATH"));
+  for (std::string dir; std::getline(dirs, dir, ':');)
+    if (!dir.empty() && ::access((fs::path(dir) / name).c_str(), X_OK) == 0) return true;
+  return false;
+}
+
+// --cxx, $TFGEN_CXX, $CXX, else clang++ when it is installed (it compiles the
+// large generated functions several times faster than g++, docs/benchmarks.md),
+// else c++.
 std::string compiler_of(const CompileOptions& opt) {
   if (!opt.cxx.empty()) return opt.cxx;
   for (const char* var : {"TFGEN_CXX", "CXX"})
     if (std::string v = env(var); !v.empty()) return v;
-  return "c++";
+  return on_path("clang++") ? "clang++" : "c++";
 }
 
 // Runs `cxx -std=c++17 FLAGS -fPIC -shared -o TMP.so shim.cpp` in dir without

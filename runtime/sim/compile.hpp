@@ -13,7 +13,7 @@ namespace tfgen::rt {
 
 struct CompileOptions {
   std::string cache_dir;  // empty: default_cache_dir()
-  std::string cxx;        // empty: $TFGEN_CXX, else $CXX, else "c++"
+  std::string cxx;        // empty: $TFGEN_CXX, else $CXX, else clang++ when on $PATH, else "c++"
   std::vector<std::string> flags{"-O2"};
   bool progress = false;  // a progress line while the compiler runs (on a terminal only: sim/progress.hpp)
 };
