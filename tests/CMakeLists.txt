@@ -135,6 +135,8 @@ add_test(NAME golden_and_determinism
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR}/generated)
 add_test(NAME compile_warnings
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compile_warnings.sh ${PROJECT_SOURCE_DIR}/generated ${gen_dir})
+# Long bodies as part functions: bit for bit the numbers of one function, C++ and C, strict.
+add_test(NAME emit_parts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parts.sh $<TARGET_FILE:tfgen>)
 
 # The checked-in n = rho = 3 controller linked at build time into the runtime
 # (examples/linked_closed_loop.cpp), stable and unstable plant: V must never

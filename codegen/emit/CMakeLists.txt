@@ -2,7 +2,7 @@
 # CSE, the printer and its scalar styles, template rendering, the generic
 # manifest values and atomic writing, and the narrow interface a front end
 # uses (unit.hpp). It knows nothing of any controller design.
-add_library(tfgen_emit STATIC dag.cpp lower.cpp printer.cpp render.cpp unit.cpp manifest.cpp write.cpp numbers.cpp names.cpp expression.cpp problem_file.cpp
+add_library(tfgen_emit STATIC dag.cpp lower.cpp printer.cpp parts.cpp render.cpp unit.cpp manifest.cpp write.cpp numbers.cpp names.cpp expression.cpp problem_file.cpp
   from_ginac.cpp mex.cpp)
 # Include root codegen/: every include names its layer ("emit/dag.hpp").
 target_include_directories(tfgen_emit PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/codegen>)

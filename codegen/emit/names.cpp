@@ -107,7 +107,7 @@ const Words& parser_names() {
 
 // The identifiers of the generated function and its templates.
 const Words& generated_names() {
-  static const Words w = {"in", "par", "out", "jac", "eval", "jacobian", "N", "P", "N_IN", "N_PAR", "N_OUT",
+  static const Words w = {"in", "par", "out", "jac", "mid", "eval", "jacobian", "N", "P", "N_IN", "N_PAR", "N_OUT",
                           "IN_NAMES", "PAR_NAMES", "OUT_NAMES"};
   return w;
 }

@@ -1,5 +1,7 @@
 #include "emit/printer.hpp"
 
+#include "emit/parts.hpp"
+
 #include <cln/float.h>
 #include <cln/rational.h>
 #include <cln/real.h>
@@ -134,6 +136,17 @@ class Printer {
   const ScalarStyle& s_;
 };
 
+// The array every target assigns ("out" of out[0], out[1], ...), or "".
+std::string output_array(const std::vector<Target>& targets) {
+  std::string array;
+  for (const Target& t : targets) {
+    const std::string a = t.lhs.substr(0, t.lhs.find('['));
+    if (a.empty() || a == t.lhs || (!array.empty() && a != array)) return "";
+    array = a;
+  }
+  return array;
+}
+
 }  // namespace
 
 PrintedBody print_body(const Program& program, const Slots& slots, const ScalarStyle& style,
@@ -156,14 +169,21 @@ PrintedBody print_body(const Program& program, const Slots& slots, const ScalarS
                            local_name(slots.name(v)), input ? "in" : "par", slots.slot(v),
                            slots.name(v));
   }
-  for (std::size_t i = 0; i < program.temps.size(); ++i)
-    b.temps += fmt::format("{}const {} t{} = {};\n", indent, style.type, i,
-                           pr.inline_expr(program.temps[i], false));
-  for (std::size_t i = 0; i < program.outputs.size(); ++i)
-    b.outs += fmt::format("{}{} = {};  // {}\n", indent, targets[i].lhs, pr.expr(program.outputs[i]),
-                          targets[i].comment);
+  std::vector<BodyLine> lines;
+  for (std::size_t i = 0; i < program.temps.size(); ++i) {
+    lines.push_back({fmt::format("{}const {} t{} = {};\n", indent, style.type, i, pr.inline_expr(program.temps[i], false)),
+                     program.temps[i], i});
+    b.temps += lines.back().text;
+  }
+  for (std::size_t i = 0; i < program.outputs.size(); ++i) {
+    lines.push_back({fmt::format("{}{} = {};  // {}\n", indent, targets[i].lhs, pr.expr(program.outputs[i]), targets[i].comment),
+                     program.outputs[i]});
+    b.outs += lines.back().text;
+  }
   b.ops = pr.ops_;
   b.temp_count = program.temps.size();
+  if (const std::string array = output_array(targets); !array.empty())
+    split_into_parts(program, slots, style, lines, array, indent, b);
   return b;
 }
 

@@ -15,10 +15,11 @@ struct ScalarStyle {
   std::string pow = "std::pow";     // "pow", "powf", "std::pow"
   std::string math_prefix = "std::";  // the other library functions: std::sin, sin, sinf
   std::string math_suffix;
+  bool c = false;  // C99 (static inline functions), else C++ (inline, noexcept)
   static ScalarStyle cpp_double() { return {}; }
-  static ScalarStyle cpp_float() { return {"float", "f", "std::pow", "std::", ""}; }
-  static ScalarStyle c_double() { return {"double", "", "pow", "", ""}; }
-  static ScalarStyle c_float() { return {"float", "f", "powf", "", "f"}; }
+  static ScalarStyle cpp_float() { return {"float", "f", "std::pow", "std::", "", false}; }
+  static ScalarStyle c_double() { return {"double", "", "pow", "", "", true}; }
+  static ScalarStyle c_float() { return {"float", "f", "powf", "", "f", true}; }
 
   // The library function of f: "std::sin", "sin" or "sinf"; Fn::Pow is `pow`.
   std::string call(Fn f) const { return f == Fn::Pow ? pow : math_prefix + fn_name(f) + math_suffix; }
@@ -31,8 +32,9 @@ struct OpCount {
 };
 
 struct PrintedBody {
+  std::string parts;  // a long body's part functions, printed before the function (emit/parts.hpp); else empty
   std::string reads;  // local copies of the used slots
-  std::string temps;  // const T t<i> = ...;
+  std::string temps;  // const T t<i> = ...; (a long body: the calls of its parts)
   std::string outs;   // out[i] = ...;
   OpCount ops;
   std::size_t temp_count = 0;
@@ -50,7 +52,8 @@ struct Target {
 };
 
 // The body of eval: the outputs assigned to out[0], out[1], ... (comments:
-// the slot names).
+// the slot names). A body of more than part_lines() assignments is cut into
+// part functions (emit/parts.hpp).
 PrintedBody print_body(const Program& program, const Slots& slots, const ScalarStyle& style,
                        const std::string& indent = "  ");
 // The same with the targets given, one per program output.

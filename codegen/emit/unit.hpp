@@ -89,12 +89,15 @@ Emitted emit_jacobian(Unit& unit, const Variant& variant);
 //   n_in, n_par, n_out              sizes of the three arrays
 //   scalar, ops, temps              slot type, operation and temporary counts
 //   reads, body, outs               the printed body of eval
+//   parts                           a long body's part functions, before eval
+//                                   (emit/parts.hpp; empty for a short one)
 std::map<std::string, std::string> values(const Slots& slots, const Emitted& emitted);
 
 // The template values of jacobian(in, par, jac), from emit_jacobian:
 //   n_jac                              N_OUT · N_IN, the size of jac
 //   jac_ops, jac_temps, jac_nonzeros   operation, temporary and nonzero counts
 //   jac_reads, jac_body, jac_outs      the printed body of jacobian
+//   jac_parts                          its part functions, before jacobian
 std::map<std::string, std::string> values_jacobian(const Slots& slots, const Emitted& jacobian);
 
 }  // namespace tfgen
