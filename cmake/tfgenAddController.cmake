@@ -12,6 +12,11 @@
 # the header also has jacobian(in, par, jac) (C: NAME_jacobian). OUTPUT_DIR
 # defaults to ${CMAKE_CURRENT_BINARY_DIR}/tfgen/NAME.
 #
+# The headers are compiled by the project's own compiler (this function
+# chooses none, as tfsim does at run time): a long eval or jacobian comes as
+# part functions of at most 200 assignments (docs/generator.md), which g++
+# and clang++ alike compile in seconds rather than minutes.
+#
 # The generation depends on the tfgen executable and its templates, so a new
 # tfgen (or a changed template) regenerates and nothing else does. For C,
 # the target links libm when the platform has one.

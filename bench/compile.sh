@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# First-run benchmark of tfsim (cold compile cache: generate, compile the
+# controller with its Jacobian, run, plot), printed as a Markdown table: for
+# n = rho = 3, 4, 5, the old settings (g++, eval and jacobian as one
+# function each) beside the new ones (clang++, bodies in part functions of
+# 200 assignments, TFGEN_PART_LINES), each compiler with and without parts.
+# Columns: wall of the whole command; CPU (user + sys of tfsim and the
+# compiler: on a loaded machine closer to what an idle one would take);
+# tfsim's own compile time (summary.json); peak RSS (the largest of tfsim and
+# the compiler); then eval and jacobian per call from the compiled object
+# (bench/compile_eval.cpp, best of 5 rounds).
+# Usage: bench/compile.sh [path/to/tfsim]   (default build/runtime/tfsim)
+#   NS="3 4" runs fewer sizes; LIMIT=600 is the time limit of one run in
+#   seconds (a run past it is shown as "> LIMIT").
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+tfsim=${1:-$root/build/runtime/tfsim}
+[ -x "$tfsim" ] || { echo "compile.sh: $tfsim is not executable" >&2; exit 1; }
+ns=${NS:-3 4 5}
+limit=${LIMIT:-600}
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+c++ -std=c++17 -O2 "$root/bench/compile_eval.cpp" -o "$tmp/compile_eval" -ldl
+
+# The loop of each size: the plant of issue's n = rho = 4 command, extended.
+declare -A plant=([3]="b0=2,a2=1,a1=-1,a0=0.5" [4]="b0=2,a3=1,a2=0,a1=-1,a0=0.5" [5]="b0=2,a4=1,a3=0,a2=0,a1=-1,a0=0.5")
+declare -A k=([3]="3,3,1" [4]="4,6,4,1" [5]="5,10,10,5,1")
+# label | compiler | TFGEN_PART_LINES (0: one function)
+settings=("g++, one function (before)|g++|0" "g++, parts of 200|g++|200"
+          "clang++, one function|clang++|0" "clang++, parts of 200 (default)|clang++|200")
+
+echo "| n = ρ | compiler, bodies | first run, wall s | CPU s | compile s | peak RSS MB | eval µs | jacobian µs |"
+echo "|---|---|---|---|---|---|---|---|"
+for n in $ns; do
+  for s in "${settings[@]}"; do
+    IFS='|' read -r label cxx lines <<<"$s"
+    rm -rf "$tmp/cache" "$tmp/out"
+    set +e
+    TFGEN_PART_LINES=$lines timeout "$limit" /usr/bin/time -f "%e %U %S %M" -o "$tmp/time" \
+      "$tfsim" --n "$n" --rho "$n" --plant "${plant[$n]}" --gains kappa=0.5 --k "${k[$n]}" --t-end 5 \
+      --cxx "$cxx" --cache "$tmp/cache" --out "$tmp/out" --quiet >/dev/null 2>"$tmp/err"
+    rc=$?
+    set -e
+    if [ $rc -ne 0 ] || [ ! -s "$tmp/time" ]; then
+      why="> $limit"; [ $rc -eq 124 ] || why="failed (exit $rc: $(head -c 80 "$tmp/err"))"
+      echo "| $n | $label | $why | — | — | — | — | — |"
+      continue
+    fi
+    read -r wall user sys rss <"$tmp/time"
+    compile=$(grep -m1 '"compile_seconds": ' "$tmp/out/summary.json" | sed -E 's/.*": ([^,]*),?$/\1/')
+    read -r e j < <("$tmp/compile_eval" "$(find "$tmp/cache" -name '*.so' | head -1)" 100)
+    printf '| %s | %s | %.1f | %.1f | %.1f | %d | %s | %s |\n' "$n" "$label" "$wall" "$(echo "$user + $sys" | bc)" \
+      "$compile" $((rss / 1024)) "$e" "$j"
+  done
+done
