@@ -10,7 +10,8 @@
 # the compiler); then eval and jacobian per call from the compiled object
 # (bench/compile_eval.cpp, best of 5 rounds).
 # Usage: bench/compile.sh [path/to/tfsim]   (default build/runtime/tfsim)
-#   NS="3 4" runs fewer sizes; LIMIT=600 is the time limit of one run in
+#   NS="3 4" runs fewer sizes; ONLY=REGEX only the settings whose label
+#   matches (e.g. ONLY=default); LIMIT=600 is the time limit of one run in
 #   seconds (a run past it is shown as "> LIMIT").
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -18,6 +19,7 @@ tfsim=${1:-$root/build/runtime/tfsim}
 [ -x "$tfsim" ] || { echo "compile.sh: $tfsim is not executable" >&2; exit 1; }
 ns=${NS:-3 4 5}
 limit=${LIMIT:-600}
+only=${ONLY:-.}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 c++ -std=c++17 -O2 "$root/bench/compile_eval.cpp" -o "$tmp/compile_eval" -ldl
 
@@ -33,6 +35,7 @@ echo "|---|---|---|---|---|---|---|---|"
 for n in $ns; do
   for s in "${settings[@]}"; do
     IFS='|' read -r label cxx lines <<<"$s"
+    [[ $label =~ $only ]] || continue
     rm -rf "$tmp/cache" "$tmp/out"
     set +e
     TFGEN_PART_LINES=$lines timeout "$limit" /usr/bin/time -f "%e %U %S %M" -o "$tmp/time" \
