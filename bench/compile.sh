@@ -2,8 +2,9 @@
 # First-run benchmark of tfsim (cold compile cache: generate, compile the
 # controller with its Jacobian, run, plot), printed as a Markdown table: for
 # n = rho = 3, 4, 5, the old settings (g++, eval and jacobian as one
-# function each) beside the new ones (clang++, bodies in part functions of
-# 200 assignments, TFGEN_PART_LINES), each compiler with and without parts.
+# function each) beside the new ones (clang++, a body of more than 1000
+# assignments in part functions of 200), each compiler with and without
+# parts (TFGEN_PART_LINES=0: one function).
 # Columns: wall of the whole command; CPU (user + sys of tfsim and the
 # compiler: on a loaded machine closer to what an idle one would take);
 # tfsim's own compile time (summary.json); peak RSS (the largest of tfsim and
@@ -26,9 +27,10 @@ c++ -std=c++17 -O2 "$root/bench/compile_eval.cpp" -o "$tmp/compile_eval" -ldl
 # The loop of each size: the plant of issue's n = rho = 4 command, extended.
 declare -A plant=([3]="b0=2,a2=1,a1=-1,a0=0.5" [4]="b0=2,a3=1,a2=0,a1=-1,a0=0.5" [5]="b0=2,a4=1,a3=0,a2=0,a1=-1,a0=0.5")
 declare -A k=([3]="3,3,1" [4]="4,6,4,1" [5]="5,10,10,5,1")
-# label | compiler | TFGEN_PART_LINES (0: one function)
-settings=("g++, one function (before)|g++|0" "g++, parts of 200|g++|200"
-          "clang++, one function|clang++|0" "clang++, parts of 200 (default)|clang++|200")
+# label | compiler | TFGEN_PART_LINES (0: one function; empty: the default,
+# parts of 200 for a body of more than 1000 assignments)
+settings=("g++, one function (before)|g++|0" "g++, parts|g++|"
+          "clang++, one function|clang++|0" "clang++, parts (the default)|clang++|")
 
 echo "| n = ρ | compiler, bodies | first run, wall s | CPU s | compile s | peak RSS MB | eval µs | jacobian µs |"
 echo "|---|---|---|---|---|---|---|---|"

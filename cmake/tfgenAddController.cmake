@@ -13,8 +13,8 @@
 # defaults to ${CMAKE_CURRENT_BINARY_DIR}/tfgen/NAME.
 #
 # The headers are compiled by the project's own compiler (this function
-# chooses none, as tfsim does at run time): a long eval or jacobian comes as
-# part functions of at most 200 assignments (docs/generator.md), which g++
+# chooses none, as tfsim does at run time): an eval or jacobian of more than
+# 1000 assignments comes as part functions of 200 (docs/generator.md), which g++
 # and clang++ alike compile in seconds rather than minutes.
 #
 # The generation depends on the tfgen executable and its templates, so a new

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Long bodies printed as part functions (codegen/emit/parts.hpp): eval and
 # jacobian compute the same numbers, bit for bit, as one function
-# (TFGEN_PART_LINES=0), with the default part length and with parts of 7
+# (TFGEN_PART_LINES=0), by default (parts of 200 above 1000 assignments),
+# with parts of 200 above 200 and with parts of 7
 # assignments (many parts, every value through mid, slots reused); in C++,
 # C double (the robust design: its function variables pass through mid) and
 # C float, compiled under strict warnings; two C headers with the same body
@@ -27,10 +28,14 @@ for L in 0 200 7; do
   gen $L f$L --lang c --scalar float
 done
 gen 200 cb200 --design robust --lang c
+gen "" pd --design robust   # the default: parts of 200 above 1000 assignments
+gen "" id                   # n = rho = 3 ideal: both bodies under 1000
 [ "$(parts "$tmp/p0.hpp")" -eq 0 ] && pass "TFGEN_PART_LINES=0: one function" || fail "TFGEN_PART_LINES=0 has parts"
 for h in p200.hpp c200.h f200.h; do
   n=$(parts "$tmp/$h"); [ "$n" -ge 2 ] && pass "$h: $n parts" || fail "$h: $n parts (want 2 or more)"
 done
+n=$(parts "$tmp/pd.hpp"); [ "$n" -ge 2 ] && pass "default, robust n = rho = 3: $n parts (its jacobian)" || fail "default robust: $n parts"
+n=$(parts "$tmp/id.hpp"); [ "$n" -eq 0 ] && pass "default, ideal n = rho = 3: one function each" || fail "default ideal: $n parts"
 n7=$(parts "$tmp/p7.hpp"); n200=$(parts "$tmp/p200.hpp")
 [ "$n7" -gt $((10 * n200)) ] && pass "parts of 7: $n7 parts" || fail "parts of 7: $n7 parts, of 200: $n200"
 grep -q 'mid\[[0-9]*\] = sigma_theta_d0;' "$tmp/p7.hpp" && pass "the robust design's function variables pass through mid" \
@@ -41,22 +46,23 @@ cat >"$tmp/cpp.cpp" <<'EOF'
 #include "p0.hpp"
 #include "p200.hpp"
 #include "p7.hpp"
+#include "pd.hpp"
 #include <cstdio>
 #include <cstring>
 #include <random>
 int main() {
   std::mt19937 g(20261218);
   std::uniform_real_distribution<double> u(0.1, 1.5);
-  double in[p0::N_IN], par[p0::N_PAR], o[3][p0::N_OUT], j[3][p0::N_JAC];
+  double in[p0::N_IN], par[p0::N_PAR], o[4][p0::N_OUT], j[4][p0::N_JAC];
   int bad = 0;
   for (int r = 0; r < 20; ++r) {
     for (double& x : in) x = u(g);
     for (double& x : par) x = u(g);
-    p0::eval(in, par, o[0]), p200::eval(in, par, o[1]), p7::eval(in, par, o[2]);
-    p0::jacobian(in, par, j[0]), p200::jacobian(in, par, j[1]), p7::jacobian(in, par, j[2]);
-    for (int k = 1; k < 3; ++k) bad += std::memcmp(o[0], o[k], sizeof o[0]) != 0 || std::memcmp(j[0], j[k], sizeof j[0]) != 0;
+    p0::eval(in, par, o[0]), p200::eval(in, par, o[1]), p7::eval(in, par, o[2]), pd::eval(in, par, o[3]);
+    p0::jacobian(in, par, j[0]), p200::jacobian(in, par, j[1]), p7::jacobian(in, par, j[2]), pd::jacobian(in, par, j[3]);
+    for (int k = 1; k < 4; ++k) bad += std::memcmp(o[0], o[k], sizeof o[0]) != 0 || std::memcmp(j[0], j[k], sizeof j[0]) != 0;
   }
-  std::printf("%d of 40 differ\n", bad);
+  std::printf("%d of 60 differ\n", bad);
   return bad != 0;
 }
 EOF
@@ -94,7 +100,7 @@ int main(void) {
 EOF
 for cxx in g++ clang++; do
   if $cxx -std=c++17 $strict -I"$tmp" "$tmp/cpp.cpp" -o "$tmp/cpp" 2>"$tmp/err"; then
-    out=$("$tmp/cpp") && pass "C++ ($cxx): parts of 200 and 7 equal one function bit for bit ($out)" \
+    out=$("$tmp/cpp") && pass "C++ ($cxx): parts of 200, 7 and the default equal one function bit for bit ($out)" \
       || fail "C++ ($cxx): $out"
   else
     fail "C++ ($cxx) does not compile strictly: $(head -3 "$tmp/err")"

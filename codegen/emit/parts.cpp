@@ -165,19 +165,22 @@ struct PartPrinter {
 
 }  // namespace
 
-std::size_t part_lines() {
-  static const std::size_t n = [] {
+PartRule part_rule() {
+  static const PartRule rule = [] {
     const char* v = std::getenv("TFGEN_PART_LINES");
-    return v && *v ? static_cast<std::size_t>(std::strtoul(v, nullptr, 10)) : kPartLines;
+    if (!v || !*v) return PartRule{kSplitAbove, kPartLines};
+    const auto n = static_cast<std::size_t>(std::strtoul(v, nullptr, 10));
+    return PartRule{n, n};
   }();
-  return n;
+  return rule;
 }
 
 void split_into_parts(const Program& program, const Slots& slots, const ScalarStyle& style,
                       const std::vector<BodyLine>& lines, const std::string& array, const std::string& indent,
                       PrintedBody& b) {
-  const std::size_t length = part_lines();
-  if (length == 0 || lines.size() <= length) return;
+  const PartRule rule = part_rule();
+  const std::size_t length = rule.length;
+  if (length == 0 || lines.size() <= rule.above) return;
   std::vector<std::size_t> last_use;
   const std::vector<Part> parts = cut(program, lines, length, last_use);
   const MidLayout mid = layout_mid(parts, slots, last_use);

@@ -1,8 +1,8 @@
 // Bounded function sizes. A compiler's time and memory grow faster than
 // linearly with the length of one function (g++ 12 spends minutes and
 // gigabytes on a Jacobian of 7000 assignments, docs/benchmarks.md), so a
-// body of more than part_lines() assignments is printed as helper functions,
-// the parts, of at most that many assignments each, which the function
+// body of more than kSplitAbove assignments is printed as helper functions,
+// the parts, of at most kPartLines assignments each, which the function
 // calls in order. A value one part computes and a later part reads passes
 // through `mid`, a fixed-size array on the caller's stack (a slot is reused
 // once its last reader has run). The code stays straight-line: no heap, no
@@ -19,12 +19,18 @@
 
 namespace tfgen {
 
-// The longest part, in assignments: 200, or $TFGEN_PART_LINES (0: one
-// function, as without parts; for benchmarks, bench/compile.sh). 100-250
-// compile in about the same time with clang++ and g++ (docs/benchmarks.md);
-// shorter parts pass more values.
+// A body of more than kSplitAbove assignments is cut into parts of
+// kPartLines. 100-250 compile in about the same time with clang++ and g++;
+// a body of up to about a thousand compiles in seconds as one function and
+// runs faster as one (no values through mid; docs/benchmarks.md).
+// $TFGEN_PART_LINES=N (for tests and benchmarks, bench/compile.sh) cuts
+// every body of more than N into parts of N; 0 prints one function.
 constexpr std::size_t kPartLines = 200;
-std::size_t part_lines();
+constexpr std::size_t kSplitAbove = 1000;
+struct PartRule {
+  std::size_t above, length;  // length 0: never cut
+};
+PartRule part_rule();
 
 // One printed assignment of a body: `indent const T tK = ...;` (node is
 // program.temps[K], temp is K) or `indent lhs = ...;` (node is an output, temp
@@ -36,7 +42,7 @@ struct BodyLine {
   std::size_t temp = kNoTemp;
 };
 
-// When `lines` has more than part_lines() assignments: b.parts receives the
+// When `lines` has more than part_rule().above assignments: b.parts receives the
 // part functions (to print before the function), b.temps the calls, and
 // b.reads, b.outs become empty (each part reads the slots it uses). `array`
 // is the function's output parameter ("out", "jac"). Otherwise b is unchanged.

@@ -52,7 +52,7 @@ struct Target {
 };
 
 // The body of eval: the outputs assigned to out[0], out[1], ... (comments:
-// the slot names). A body of more than part_lines() assignments is cut into
+// the slot names). A body of more than kSplitAbove assignments is cut into
 // part functions (emit/parts.hpp).
 PrintedBody print_body(const Program& program, const Slots& slots, const ScalarStyle& style,
                        const std::string& indent = "  ");
