@@ -397,7 +397,7 @@ struct TempDir {
 
 constexpr const char* kCpp = R"(#include <cmath>
 namespace {{name}} {
-inline void eval(const {{scalar}}* in, const {{scalar}}* par, {{scalar}}* out) noexcept {
+{{parts}}inline void eval(const {{scalar}}* in, const {{scalar}}* par, {{scalar}}* out) noexcept {
 {{reads}}{{body}}{{outs}}}
 }  // namespace {{name}}
 extern "C" void {{name}}_eval(const {{scalar}}* in, const {{scalar}}* par, {{scalar}}* out) {
@@ -406,7 +406,7 @@ extern "C" void {{name}}_eval(const {{scalar}}* in, const {{scalar}}* par, {{sca
 )";
 
 constexpr const char* kC = R"(#include <math.h>
-void {{name}}_eval(const {{scalar}}* in, const {{scalar}}* par, {{scalar}}* out);
+{{parts}}void {{name}}_eval(const {{scalar}}* in, const {{scalar}}* par, {{scalar}}* out);
 void {{name}}_eval(const {{scalar}}* in, const {{scalar}}* par, {{scalar}}* out) {
 {{reads}}{{body}}{{outs}}}
 )";
