@@ -126,14 +126,16 @@ bool on_path(const std::string& name) {
   return false;
 }
 
-// --cxx, $TFGEN_CXX, $CXX, else clang++ when it is installed (it compiles the
-// large generated functions several times faster than g++, docs/benchmarks.md),
-// else c++.
-std::string compiler_of(const CompileOptions& opt) {
+// --cxx, $TFGEN_CXX, $CXX; else, for a header whose long bodies the generator
+// cut into part functions, clang++ when it is installed (several times faster
+// than g++ on them), and c++ for the rest (g++ -O2 compiles the sensitivity
+// report's single long function 5x faster than clang++): docs/benchmarks.md.
+std::string compiler_of(const CompileOptions& opt, const std::string& header_text) {
   if (!opt.cxx.empty()) return opt.cxx;
   for (const char* var : {"TFGEN_CXX", "CXX"})
     if (std::string v = env(var); !v.empty()) return v;
-  return on_path("clang++") ? "clang++" : "c++";
+  const bool parts = header_text.find(" mid[") != std::string::npos;  // emit/parts.cpp's array
+  return parts && on_path("clang++") ? "clang++" : "c++";
 }
 
 // Runs `cxx -std=c++17 FLAGS -fPIC -shared -o TMP.so shim.cpp` in dir without
@@ -242,7 +244,7 @@ LoadResult load_controller(const std::string& header_path, const CompileOptions&
   std::string text;
   if (!read_file(header_path, text)) fail("cannot read header " + header_path);
   const std::string name = namespace_of(text, header_path);
-  const std::string cxx = compiler_of(opt);
+  const std::string cxx = compiler_of(opt, text);
   const bool jacobian = has_jacobian(text);
   const std::string shim = shim_text(name, declares(text, "RHO"), jacobian);
 
