@@ -273,6 +273,11 @@ add_test(NAME state COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/state.sh $<TARGET_FILE:t
 # der Pol: exit 1 naming the failure), a V(x, p) over a box, the curve
 # {V = gamma}, examples/roa, the SymPy + cvxopt peer's gamma, bad input.
 add_test(NAME roa_state COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roa_state.sh $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
+# The basin check of every region-of-attraction example: tfgen roa, then
+# tfsim state --basin --roa: every sample inside the certified set converges
+# (Van der Pol quadratic, quartic, sextic; x1x2 twice; three_state; x1x2_box;
+# the pendulum's LMI controller on pendulum_poly).
+add_test(NAME roa_basin COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roa_basin.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
 # Sharded sweeps (issue 16 part 2, docs/scale-out.md): the three sweeps
 # unsharded and as 4 shards through GNU parallel, merged: the same bytes;
 # missing, duplicated and foreign shards, bad --shard values: exit 2.
