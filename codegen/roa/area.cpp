@@ -3,16 +3,21 @@
 #include <Eigen/Dense>
 #include <cln/real.h>
 
+#include <array>
 #include <cmath>
 
 namespace tfgen::roa {
 namespace {
 
 struct Poly2 {  // V(x1, x2) in doubles
+  static constexpr int kMaxDegree = 15;
   std::vector<std::pair<std::array<int, 2>, double>> t;
-  double operator()(double a, double b) const {
+  double operator()(double a, double b) const {  // powers by products (std::pow took half of a run)
+    std::array<double, kMaxDegree + 1> pa{}, pb{};
+    pa[0] = pb[0] = 1;
+    for (int k = 1; k <= kMaxDegree; ++k) pa[k] = pa[k - 1] * a, pb[k] = pb[k - 1] * b;
     double s = 0;
-    for (const auto& [e, c] : t) s += c * std::pow(a, e[0]) * std::pow(b, e[1]);
+    for (const auto& [e, c] : t) s += c * pa[e[0]] * pb[e[1]];
     return s;
   }
 };
@@ -55,7 +60,10 @@ SetSize set_size(const ClosedLoop& cl, const GiNaC::ex& V, const Rational& gamma
   }
   if (cl.pr.n() != 2) return out;
   Poly2 p;
-  for (const auto& [m, c] : convex::terms_of(V, cl.xp())) p.t.push_back({{m[0], m[1]}, cln::double_approx(c)});
+  for (const auto& [m, c] : convex::terms_of(V, cl.xp())) {
+    if (m[0] > Poly2::kMaxDegree || m[1] > Poly2::kMaxDegree) return out;  // no area (V has degree <= 6)
+    p.t.push_back({{m[0], m[1]}, cln::double_approx(c)});
+  }
   const int rays = 3600;
   for (int k = 0; k < rays; ++k) {
     const double th = 2 * M_PI * (k + 0.5) / rays, r = first_crossing(p, std::cos(th), std::sin(th), g);
