@@ -35,7 +35,7 @@ constexpr const char* IN_NAMES[N_IN] = {"x[1]", "x[2]", "x[3]", "yr[0]", "yr[1]"
 constexpr const char* PAR_NAMES[N_PAR] = {"c[1]", "c[2]", "c[3]", "Gamma[1][1]"};
 constexpr const char* OUT_NAMES[N_OUT] = {"u", "theta_hat_dot[1]", "z[1]", "z[2]", "z[3]"};
 
-// 105 arithmetic operations, 17 temporaries.
+// 105 arithmetic operations, 16 temporaries.
 inline void eval(const double* in, const double* par, double* out) noexcept {
   (void)in;
   (void)par;
@@ -51,28 +51,27 @@ inline void eval(const double* in, const double* par, double* out) noexcept {
   const double c_2 = par[1];  // c[2]
   const double c_3 = par[2];  // c[3]
   const double Gamma_1_1 = par[3];  // Gamma[1][1]
-  const double t0 = x_1 - yr_0;
-  const double t1 = x_1*x_1;
-  const double t2 = theta_hat_1*t1;
-  const double t3 = x_2 + t2;
-  const double t4 = -yr_1 + c_1*t0 + t3;
-  const double t5 = x_1*theta_hat_1;
-  const double t6 = c_1 + 2.0*t5;
-  const double t7 = -t6;
-  const double t8 = t1*t7;
-  const double t9 = t1*t0 - t4*t8;
-  const double t10 = Gamma_1_1*t1;
-  const double t11 = x_3 - yr_2 - ((-t0 - c_2*t4) + yr_1*c_1 + t7*t3) + t9*t10;
-  const double t12 = (-c_2*t6 + theta_hat_1*(-2.0*x_2 + x_1*(-2.0*c_1 - 6.0*t5)) - 1.0) + x_1*(Gamma_1_1*(-2.0*t9 - x_1*(t1 + 2.0*x_1*t0 - x_1*(2.0*t4*t7 + x_1*(t7*t6 - 2.0*theta_hat_1*t4)))));
-  const double t13 = t1*t1;
-  const double t14 = Gamma_1_1*t7*t13;
-  const double t15 = c_1 + c_2;
-  const double t16 = t9 - t1*t11*t12;
-  out[0] = yr_3 + ((((-t4 - c_3*t11 + t12*t2) + yr_1*(c_1*c_2 - (-t1 + c_1*t8)*t10 + 1.0) + x_2*t12) + yr_2*(-t14 + t15) + x_3*((-2.0*t5 - t15) + t14)) + Gamma_1_1*(t16*(-(x_1*(x_1*(x_1*(2.0*t4 - x_1*t7))))*t10 + x_1*(-2.0*x_2 + x_1*(-4.0*t5 - t15))) + t4*t12*t13));  // u
-  out[1] = Gamma_1_1*t16;  // theta_hat_dot[1]
-  out[2] = t0;  // z[1]
-  out[3] = t4;  // z[2]
-  out[4] = t11;  // z[3]
+  const double t0 = x_1*x_1;
+  const double t1 = x_1 - yr_0;
+  const double t2 = x_2 - yr_1 + theta_hat_1*t0 + c_1*t1;
+  const double t3 = x_1*theta_hat_1;
+  const double t4 = c_1 + 2.0*t3;
+  const double t5 = -t4;
+  const double t6 = t0*t1;
+  const double t7 = t0*t2;
+  const double t8 = t5*t7;
+  const double t9 = t6 - t8;
+  const double t10 = x_3 - yr_2 + t1 + c_2*t2 - yr_1*c_1 - x_2*t5 + t0*(Gamma_1_1*t9 - theta_hat_1*t5);
+  const double t11 = c_1 + c_2;
+  const double t12 = Gamma_1_1*t5*(t0*t0) - t11;
+  const double t13 = t2*2.0;
+  const double t14 = (-c_2*t4 + theta_hat_1*(-2.0*x_2 + x_1*(-2.0*c_1 - 6.0*t3)) - 1.0) + x_1*(Gamma_1_1*(-x_1*(t0 + x_1*(2.0*t1 + x_1*(-t5*t4 + theta_hat_1*t13) - t5*t13)) - 2.0*t6 + 2.0*t8));
+  const double t15 = Gamma_1_1*(t9 - t0*t10*t14);
+  out[0] = yr_3 - t2 - c_3*t10 + yr_1*(c_1*c_2 - Gamma_1_1*t0*(-t0 + c_1*t0*t5) + 1.0) + yr_2*(-t12) + x_3*(-2.0*t3 + t12) + (x_1*(-2.0*x_2 + x_1*(-4.0*t3 - t11 - Gamma_1_1*((2.0*t2 - x_1*t5)*(t0*x_1)))))*t15 + t14*(x_2 + t0*(theta_hat_1 + Gamma_1_1*t7));  // u
+  out[1] = t15;  // theta_hat_dot[1]
+  out[2] = t1;  // z[1]
+  out[3] = t2;  // z[2]
+  out[4] = t10;  // z[3]
 }
 
 }  // namespace kkk_x1sq

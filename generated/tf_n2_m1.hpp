@@ -65,7 +65,7 @@ inline void eval(const double* in, const double* par, double* out) noexcept {
   const double t2 = y - eta_1*k_2;
   const double t3 = -t2;
   const double t4 = y - yr_0;
-  const double t5 = yr_1 + (-k_2*t1 - (lambda_2*theta_hat_2 + theta_hat_3*t3 - eta_2*theta_hat_4) - t4*(d_1 + c_1));
+  const double t5 = yr_1 + (-k_2*t1 - lambda_2*theta_hat_2 - theta_hat_3*t3 + eta_2*theta_hat_4 - t4*(d_1 + c_1));
   const double t6 = t0 + rho_hat*t5;
 
   out[0] = t6;  // u

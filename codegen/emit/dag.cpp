@@ -216,6 +216,18 @@ NodeId Dag::raw_sum(NodeId a, NodeId b, const Rational& r) {
   return intern(std::move(n));
 }
 
+NodeId Dag::raw_sum(const std::vector<std::pair<NodeId, Rational>>& terms) {
+  Node n;
+  n.kind = Kind::Add;
+  n.coef = 0;
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    if (i > 0 && terms[i - 1].first >= terms[i].first) throw std::logic_error("raw_sum: terms in increasing id");
+    n.deps |= nodes_[terms[i].first].deps;
+  }
+  n.terms = terms;
+  return intern(std::move(n));
+}
+
 NodeId Dag::scale(NodeId a, const Rational& c) {
   if (cln::zerop(c)) return zero_;
   if (c == 1) return a;

@@ -69,6 +69,9 @@ class Dag {
   // a + r·b as a sum node of exactly these two terms, without flattening
   // (a or b may be sums). Only for lowering, after the design.
   NodeId raw_sum(NodeId a, NodeId b, const Rational& r);
+  // Σ terms[i].second · terms[i].first as a sum node of exactly these terms
+  // (distinct, in increasing id), without flattening. Only for lowering.
+  NodeId raw_sum(const std::vector<std::pair<NodeId, Rational>>& terms);
 
   NodeId add(NodeId a, NodeId b) { return sum({{a, 1}, {b, 1}}); }
   NodeId sub(NodeId a, NodeId b) { return sum({{a, 1}, {b, -1}}); }

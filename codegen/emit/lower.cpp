@@ -32,13 +32,13 @@ NodeId power(Dag& dag, Program& p, const std::unordered_set<NodeId>& present, No
 }
 
 // How often each node is referenced in the graph of `nodes` (outputs count).
-std::unordered_map<NodeId, int> references(const Dag& dag, const std::vector<NodeId>& nodes,
+std::unordered_map<NodeId, int> references(const Program& p, const std::vector<NodeId>& nodes,
                                            const std::vector<NodeId>& outputs) {
   std::unordered_map<NodeId, int> refs;
   for (NodeId id : outputs) ++refs[id];
   for (NodeId id : nodes) {
-    const Node& n = dag.node(id);
-    for (const auto& t : n.terms) ++refs[t.first];
+    const Node& n = p.dag->node(id);
+    for (const auto& t : p.terms(id)) ++refs[t.first];
     for (const auto& f : n.factors) ++refs[f.first];
     if (n.kind == Kind::Func) ++refs[n.arg];
   }
@@ -76,7 +76,7 @@ std::optional<NodeId> common_base(const Dag& dag, const Terms& t, const std::uno
 // Pass 0 of lower.hpp on the sum `id`: its terms become b·Q + the rest, for
 // the common bases b in turn; returns the new inner sums Q (to factor too).
 std::vector<NodeId> factor_sum(Dag& dag, Program& p, NodeId id, const std::unordered_map<NodeId, int>& refs) {
-  Terms rest = dag.node(id).terms, out;
+  Terms rest = p.terms(id), out;
   std::vector<NodeId> inner;
   while (const std::optional<NodeId> b = common_base(dag, rest, refs)) {
     Terms q, keep;
@@ -86,28 +86,84 @@ std::vector<NodeId> factor_sum(Dag& dag, Program& p, NodeId id, const std::unord
       const bool mine = n.kind == Kind::Mul && (r == refs.end() || r->second <= 1);
       const auto it = std::find_if(n.factors.begin(), n.factors.end(), [&](const auto& f) { return f.first == *b; });
       if (mine && it != n.factors.end() && it->second >= 1) {
-        Factors f = n.factors;
-        f[it - n.factors.begin()].second -= 1;
-        q.emplace_back(dag.product(f), a);
+        q.emplace_back(u, a);
       } else {
         keep.emplace_back(u, a);
       }
     }
+    // b^m with m the least power of b in these products: x²·A + x³·B = x²·(A + x·B).
+    int m = 0;
+    for (const auto& [u, a] : q)
+      for (const auto& [f, e] : dag.node(u).factors)
+        if (f == *b) m = m == 0 ? e : std::min(m, e);
+    for (auto& [u, a] : q) {
+      Factors f = dag.node(u).factors;
+      for (auto& [g, e] : f)
+        if (g == *b) e -= m;
+      u = dag.product(f);
+    }
     const NodeId qs = dag.sum(q);
     if (dag.node(qs).kind == Kind::Add) inner.push_back(qs);
-    out.push_back(as_term(dag, dag.product({{*b, 1}, {qs, 1}})));
+    out.push_back(as_term(dag, dag.product({{*b, m}, {qs, 1}})));
     rest = std::move(keep);
   }
   if (out.empty()) return inner;
   out.insert(out.end(), rest.begin(), rest.end());
   std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-  p.terms_override.emplace(id, std::move(out));
+  p.terms_override[id] = std::move(out);
   return inner;
+}
+
+// A sum that is a term of one sum alone and has no constant: its terms can
+// be that sum's own (pass 0 of lower.hpp).
+std::unordered_set<NodeId> single_use_sums(const Dag& dag, const std::vector<NodeId>& nodes,
+                                           const std::unordered_map<NodeId, int>& refs) {
+  std::unordered_set<NodeId> in_sum;
+  for (NodeId id : nodes)
+    if (dag.node(id).kind == Kind::Add)
+      for (const auto& [u, a] : dag.node(id).terms) {
+        const Node& t = dag.node(u);
+        if (t.kind == Kind::Add && cln::zerop(t.coef) && refs.at(u) == 1) in_sum.insert(u);
+      }
+  return in_sum;
+}
+
+// The terms of the sum `id` with every single-use sub-sum replaced by its
+// terms (recursively), like terms merged, zeros dropped.
+Terms flat_terms(const Dag& dag, NodeId id, const std::unordered_set<NodeId>& inline_sums) {
+  std::map<NodeId, Rational> acc;
+  std::vector<std::pair<NodeId, Rational>> stack(dag.node(id).terms.rbegin(), dag.node(id).terms.rend());
+  while (!stack.empty()) {
+    const auto [u, a] = stack.back();
+    stack.pop_back();
+    if (inline_sums.count(u)) {
+      for (const auto& [v, b] : dag.node(u).terms) stack.emplace_back(v, a * b);
+      continue;
+    }
+    auto [it, fresh] = acc.emplace(u, a);
+    if (!fresh) it->second = it->second + a;
+  }
+  Terms t;
+  for (const auto& [u, a] : acc)
+    if (!cln::zerop(a)) t.emplace_back(u, a);
+  return t;
+}
+
+// Single-use sub-sums flattened into the sums that hold them (they may
+// cancel or meet like terms there).
+void flatten_sums(const Dag& dag, const std::vector<NodeId>& nodes, const std::vector<NodeId>& outputs, Program& p) {
+  const std::unordered_set<NodeId> inline_sums = single_use_sums(dag, nodes, references(p, nodes, outputs));
+  for (NodeId id : nodes) {
+    if (dag.node(id).kind != Kind::Add || inline_sums.count(id)) continue;
+    const bool holds = std::any_of(dag.node(id).terms.begin(), dag.node(id).terms.end(),
+                                   [&](const auto& t) { return inline_sums.count(t.first) > 0; });
+    if (holds) p.terms_override[id] = flat_terms(dag, id, inline_sums);
+  }
 }
 
 // Pass 0 on every sum of `nodes`, and on the inner sums it makes.
 void factor_sums(Dag& dag, const std::vector<NodeId>& nodes, const std::vector<NodeId>& outputs, Program& p) {
-  const std::unordered_map<NodeId, int> refs = references(dag, nodes, outputs);
+  const std::unordered_map<NodeId, int> refs = references(p, nodes, outputs);
   std::vector<NodeId> work;
   for (NodeId id : nodes)
     if (dag.node(id).kind == Kind::Add) work.push_back(id);
@@ -115,6 +171,27 @@ void factor_sums(Dag& dag, const std::vector<NodeId>& nodes, const std::vector<N
   for (std::size_t i = 0; i < work.size(); ++i)
     for (NodeId q : factor_sum(dag, p, work[i], refs))
       if (done.insert(q).second) work.push_back(q);
+}
+
+// A sum's term a·X, X a product and |a| ≠ 1, becomes the product |a|·X of
+// sign a: its coefficient is then a factor pass 2 may share (2·x·y and
+// 2·x·z in two sums share 2·x) and equal terms of two sums are one node.
+void coefficients_into_products(Dag& dag, const std::vector<NodeId>& nodes, Program& p) {
+  for (NodeId id : nodes) {
+    if (dag.node(id).kind != Kind::Add) continue;
+    Terms t = p.terms(id);
+    bool changed = false;
+    for (auto& [u, a] : t) {
+      if (dag.node(u).kind != Kind::Mul || dag.node(u).coef != 1 || cln::abs(a) == 1) continue;
+      const Factors f = dag.node(u).factors;  // copy: product() may reallocate the nodes
+      u = dag.product(f, cln::abs(a));
+      a = cln::minusp(a) ? -1 : 1;
+      changed = true;
+    }
+    if (!changed) continue;
+    std::sort(t.begin(), t.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    p.terms_override[id] = std::move(t);
+  }
 }
 
 // The nodes reachable from `outputs` through the program's rewritten terms
@@ -375,11 +452,11 @@ std::size_t index_of(const Terms& t, NodeId u) {
   return std::lower_bound(t.begin(), t.end(), u, [](const auto& x, NodeId v) { return x.first < v; }) - t.begin();
 }
 
-// In the sum `id` of terms `t`, a·u + b·v replaced by a·joined, the pair
-// counts updated.
-void replace_terms(Terms& t, NodeId id, NodeId u, NodeId v, NodeId joined, const Active& active,
+// In the sum `id` of terms `t`, a·u + b·v replaced by a·joined (b·joined
+// when v is the joined sum's unit term), the pair counts updated.
+void replace_terms(Terms& t, NodeId id, NodeId u, NodeId v, NodeId joined, bool v_unit, const Active& active,
                    TermPairCounts& counts) {
-  const Rational a = *coef_of(t, u);
+  const Rational a = *coef_of(t, v_unit ? v : u);
   count_with(t, index_of(t, u), id, active, counts, false);
   t.erase(t.begin() + index_of(t, u));
   count_with(t, index_of(t, v), id, active, counts, false);
@@ -428,13 +505,19 @@ void lower_sums(Dag& dag, const std::vector<NodeId>& nodes, Program& p) {
     }
     held = both;
     if (both.size() < 2) continue;
-    const NodeId joined = dag.raw_sum(u, v, r);
+    // The unit term of the joined sum: the one whose coefficient is ±1 in
+    // more of its holders (they then need no multiplication for it).
+    const auto unit_in = [&](NodeId w) {
+      return std::count_if(both.begin(), both.end(), [&](NodeId id) { return cln::abs(*coef_of(terms.at(id), w)) == 1; });
+    };
+    const bool v_unit = unit_in(v) > unit_in(u);
+    const NodeId joined = v_unit ? dag.raw_sum({{u, Rational(1) / r}, {v, 1}}) : dag.raw_sum(u, v, r);
     if (const auto alone = active.activate(joined)) {
       const Terms& t = terms.at(*alone);
       count_with(t, index_of(t, joined), *alone, active, counts, true);
     }
     both.erase(std::remove(both.begin(), both.end(), joined), both.end());
-    for (NodeId id : both) replace_terms(terms.at(id), id, u, v, joined, active, counts);
+    for (NodeId id : both) replace_terms(terms.at(id), id, u, v, joined, v_unit, active, counts);
     held.assign(held.size() > both.size() ? 1 : 0, joined);
   }
   for (auto& [id, t] : terms) {
@@ -443,45 +526,100 @@ void lower_sums(Dag& dag, const std::vector<NodeId>& nodes, Program& p) {
   }
 }
 
-// The node a rewritten node stands for when it is a mere copy of another (a
-// sum rewritten to the one term 1·(b·Q), a product to the one factor x¹),
-// or the node itself.
-NodeId target(const Program& p, NodeId id) {
+// Pass 4 of lower.hpp on the sum `id`: the terms of one coefficient
+// magnitude c ≠ 1, two or more of them, become one term c·G, G = Σ ±u with
+// the first term's sign +: 2u − 2v + 3w = 2·(u − v) + 3w (one multiplication
+// for the group instead of one per term).
+void group_coefficients(Dag& dag, Program& p, NodeId id) {
+  const Terms& t = p.terms(id);
+  std::map<Rational, Terms, bool (*)(const Rational&, const Rational&)> by_mag(
+      [](const Rational& x, const Rational& y) { return cln::compare(x, y) < 0; });
+  for (const auto& [u, a] : t)
+    if (cln::abs(a) != 1) by_mag[cln::abs(a)].emplace_back(u, a);
+  Terms out;
+  for (const auto& [u, a] : t)
+    if (cln::abs(a) == 1 || by_mag.at(cln::abs(a)).size() < 2) out.emplace_back(u, a);
+  if (out.size() == t.size()) return;
+  for (auto& [c, g] : by_mag) {
+    if (g.size() < 2) continue;
+    const Rational first = g[0].second;
+    for (auto& [u, a] : g) a = a / first;
+    out.emplace_back(dag.raw_sum(g), first);
+  }
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  p.terms_override[id] = std::move(out);
+}
+
+// Pass 4 on every sum reachable from the outputs.
+void group_all_coefficients(Dag& dag, Program& p) {
+  for (NodeId id : reachable(p, p.outputs))
+    if (dag.node(id).kind == Kind::Add) group_coefficients(dag, p, id);
+}
+
+// The node a rewritten node stands for, times a scale, when it is a mere
+// scaled copy of another (a sum rewritten to the one term c·G, as pass 4
+// makes them, a product to c·x¹), or the node itself, scale 1.
+std::pair<NodeId, Rational> target(const Program& p, NodeId id) {
+  Rational scale = 1;
   for (;;) {
     const Node& n = p.dag->node(id);
     if (n.kind == Kind::Add && cln::zerop(n.coef) && p.terms_override.count(id)) {
       const auto& t = p.terms(id);
-      if (t.size() != 1 || t[0].second != 1) return id;
-      id = t[0].first;
-    } else if (n.kind == Kind::Mul && p.factors_override.count(id) && p.coef(id) == 1) {
+      if (t.size() != 1 || cln::zerop(t[0].second)) return {id, scale};
+      scale = scale * t[0].second, id = t[0].first;
+    } else if (n.kind == Kind::Mul && p.factors_override.count(id)) {
       const auto& f = p.factors(id);
-      if (f.size() != 1 || f[0].second != 1) return id;
-      id = f[0].first;
+      if (f.size() != 1 || f[0].second != 1) return {id, scale};
+      scale = scale * p.coef(id), id = f[0].first;
     } else {
-      return id;
+      return {id, scale};
     }
   }
 }
 
-// Every reference to a copy becomes a reference to what it copies.
+// The terms of a sum with every copy replaced by what it copies, like terms
+// merged (a zero coefficient stays only if all are zero).
+Terms resolved_terms(const Program& p, const Terms& t, bool& changed) {
+  std::map<NodeId, Rational> acc;
+  for (const auto& [u, a] : t) {
+    const auto [v, c] = target(p, u);
+    if (v != u || c != 1) changed = true;
+    auto [it, fresh] = acc.emplace(v, a * c);
+    if (!fresh) it->second = it->second + a * c, changed = true;
+  }
+  Terms out;
+  for (const auto& [u, a] : acc)
+    if (!cln::zerop(a)) out.emplace_back(u, a);
+  if (out.empty()) out.assign(acc.begin(), acc.end());
+  return out;
+}
+
+// Every reference to a copy becomes a reference to what it copies, its
+// scale moved into the coefficient of the term or of the product (an output
+// follows only unscaled copies).
 void resolve_copies(Program& p, const std::vector<NodeId>& nodes) {
-  for (NodeId& out : p.outputs) out = target(p, out);
+  for (NodeId& out : p.outputs)
+    if (const auto [v, c] = target(p, out); c == 1) out = v;
   for (NodeId id : nodes) {
     const Node& n = p.dag->node(id);
     if (n.kind == Kind::Add) {
-      auto t = p.terms(id);
       bool changed = false;
-      for (auto& [u, a] : t)
-        if (const NodeId v = target(p, u); v != u) u = v, changed = true;
-      if (!changed) continue;
-      std::sort(t.begin(), t.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-      p.terms_override[id] = std::move(t);
+      Terms t = resolved_terms(p, p.terms(id), changed);
+      if (changed) p.terms_override[id] = std::move(t);
     } else if (n.kind == Kind::Mul) {
       auto f = p.factors(id);
+      Rational coef = p.coef(id);
       bool changed = false;
-      for (auto& [b, e] : f)
-        if (const NodeId v = target(p, b); v != b) b = v, changed = true;
-      if (changed) p.factors_override[id] = std::move(f);
+      for (auto& [b, e] : f) {
+        // A scaled copy only where the product keeps its sign: a product
+        // term of a sum prints its sign before the sum's own.
+        const auto [v, c] = target(p, b);
+        const Rational scaled = coef * cln::expt(c, e);
+        if (v != b && cln::minusp(scaled) == cln::minusp(coef)) b = v, coef = scaled, changed = true;
+      }
+      if (!changed) continue;
+      p.factors_override[id] = std::move(f);
+      if (coef != p.coef(id)) p.coef_override[id] = coef;
     }
   }
 }
@@ -492,10 +630,13 @@ Program lower(Dag& dag, const std::vector<NodeId>& outputs) {
   Program p;
   p.dag = &dag;
   p.outputs = outputs;
-  factor_sums(dag, dag.reachable(outputs), outputs, p);
+  flatten_sums(dag, dag.reachable(outputs), outputs, p);
+  factor_sums(dag, reachable(p, outputs), outputs, p);
+  coefficients_into_products(dag, reachable(p, outputs), p);
   const std::vector<NodeId> nodes = reachable(p, outputs);
   lower_products(dag, nodes, p);
   lower_sums(dag, nodes, p);
+  group_all_coefficients(dag, p);
   resolve_copies(p, reachable(p, outputs));
   const std::vector<NodeId>& roots = p.outputs;
 
