@@ -39,11 +39,15 @@ struct Program {
   }
 };
 
-// 0. Common factors out of sums: a base that occurs in two or more of a
-//    sum's products (used by that sum alone) is pulled out, a·x·y + b·x·z
-//    + c·x = x·(a·y + b·z + c), greedily, the most frequent base first; the
-//    inner sum is treated the same way. Products of sums stay factored (the
-//    DAG never expands them).
+// 0. Single-use sub-sums flattened: a sum that is a term of one sum alone
+//    (and has no constant) gives that sum its terms, like terms merged.
+//    Then common factors out of sums: a base that occurs in two or more of
+//    a sum's products (used by that sum alone) is pulled out with its least
+//    power there, a·x·y + b·x²·z + c·x = x·(a·y + b·x·z + c), greedily, the
+//    most frequent base first; the inner sum is treated the same way.
+//    Products of sums stay factored (the DAG never expands them). A sum's
+//    term a·X, X a product, |a| ≠ 1, becomes the product |a|·X (sign of a),
+//    so that pass 2 can share the coefficient with other factors.
 // 1. Powers by repeated squaring: b^k (k ≥ 4) is b^(k/2)·b^(k/2), times b
 //    when k is odd, so x^5 = x2·x2·x with x2 = x·x (3 multiplications, not
 //    4); b^-k is one division by b^k. The whole denominator of a product is
@@ -54,10 +58,16 @@ struct Program {
 //    coefficient is a factor too (2·x·y and 2·x·z share 2·x).
 // 3. Common sub-sums, the same for sums: a pair of terms a·u + b·v that
 //    occurs (up to a common factor: 2u + 4v and −u − 2v) in two or more sums
-//    becomes one sum node u + (b/a)·v; sums of at most 24 terms.
+//    becomes one sum node u + (b/a)·v, or (a/b)·u + v when more of its sums
+//    hold v with coefficient ±1; sums of at most 24 terms.
 //    Passes 2 and 3 count each pair once and update the counts as pairs are
 //    replaced (Re-Pair style), so their cost follows the pairs they make.
-// 4. A non-leaf node becomes a temporary when it is referenced twice or more
+// 4. Coefficient groups: the terms of a sum with one coefficient magnitude
+//    c ≠ 1, two or more, become c·G: 2u − 2v + 3w = 2·(u − v) + 3w. A sum
+//    left as the one term c·G (a product as c·x) is a scaled copy: its
+//    references use G and carry c in their own coefficient (a product only
+//    where its sign stays).
+// 5. A non-leaf node becomes a temporary when it is referenced twice or more
 //    (counting outputs), and every function call (Func node) does; others
 //    are inlined.
 // New product and sum nodes are added to `dag` (never flattened, see
