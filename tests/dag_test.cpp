@@ -102,3 +102,28 @@ TEST_CASE("lowering: a pair made by sharing is counted and shared again", "[prin
   const PrintedBody second = print_body(lower(g, outs), L, ScalarStyle{});
   CHECK(first.temps + first.outs == second.temps + second.outs);
 }
+
+TEST_CASE("lowering: single-use sub-sums, least powers, coefficient groups, coefficients as factors", "[printer]") {
+  const Spec spec = make_spec(1, 1, "", DesignKind::Ideal, "");
+  const Layout L(spec);
+  Dag g;
+  const Ex x{&g, g.var(0)}, y{&g, g.var(1)}, z{&g, g.var(2)}, w{&g, g.var(3)};
+  const Ex a{&g, g.var(Layout::kParamBase)}, b{&g, g.var(Layout::kParamBase + 1)};
+  const auto ops = [&](const std::vector<NodeId>& outs) { return print_body(lower(g, outs), L, ScalarStyle{}).ops; };
+  // (x + y + z) − x + w: the three-term sum is the DAG's own node, used
+  // once, so its terms join the outer sum and x cancels: y + z + w.
+  const OpCount flat = ops({((x + y + z) - x + w).id()});
+  CHECK(flat.adds == 2);
+  CHECK(flat.muls == 0);
+  // 2x − 2y + 3z = 2·(x − y) + 3z: two multiplications, not three.
+  const OpCount group = ops({(Rational(2) * x - Rational(2) * y + Rational(3) * z).id()});
+  CHECK(group.muls == 2);
+  CHECK(group.adds == 2);
+  // 2·x·y + z and 2·x·w + y share 2·x: 2x, ·y, ·w and two additions.
+  CHECK(ops({(Rational(2) * x * y + z).id(), (Rational(2) * x * w + y).id()}).total() == 5);
+  // a·x³·y + b·x⁴·z = x³·(a·y + b·x·z) with x³ = x·x·x shared with x³·w:
+  // 2 + 1 + 1 + 2 for the first, 1 for the second.
+  const OpCount least = ops({(a * x.pow(3) * y + b * x.pow(4) * z).id(), (x.pow(3) * w).id()});
+  CHECK(least.muls == 7);
+  CHECK(least.adds == 1);
+}
