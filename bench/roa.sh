@@ -79,7 +79,7 @@ if [ $have_tfgen -eq 1 ] && [ -e "$ex/x1x2_box.json" ]; then  # parameters: the 
   tt=$(timed "$tmp/tfgen.txt" "$tfgen" roa "$ex/x1x2_box.json" --V "x1^2 + x2^2" --out "$tmp/out")
   echo "| x1x2_box | fixed V | $tt | $(tfgen_gamma "$tmp/tfgen.txt") | (the peer has no Putinar multipliers) | | |"
 fi
-if "$tfgen" lmi "$src/examples/convex/pendulum.json" --out "$tmp/pendulum" >/dev/null 2>&1; then
+if "$tfgen" lmi "$src/examples/convex/pendulum.json" --decay 1 --out "$tmp/pendulum" >/dev/null 2>&1; then
   if [ $have_tfgen -eq 1 ]; then  # tfgen reads the header, the peer its manifest
     pt=$(timed "$tmp/peer.json" $py "$here/roa_peer.py" "$src/examples/convex/pendulum_poly.json" --controller "$tmp/pendulum/pendulum.json")
     tt=$(timed "$tmp/tfgen.txt" "$tfgen" roa "$src/examples/convex/pendulum_poly.json" --controller "$tmp/pendulum/pendulum.hpp" --out "$tmp/out")

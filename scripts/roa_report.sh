@@ -29,7 +29,7 @@ basin box $ex/x1x2_box.json "$out/box/x1x2_box.roa.json" "${B2[@]}" --t-end 20
 cert three $ex/three_state.json
 basin three $ex/three_state.json "$out/three/three_state.roa.json" --basin x1=-3:3,x2=-3:3 --x0 0,0,0 \
   --samples 4000 --seed 1 --bound 100 --t-end 40
-"$tfgen" lmi examples/convex/pendulum.json --out "$out/lmi" >"$out/lmi.txt"
+"$tfgen" lmi examples/convex/pendulum.json --decay 1 --out "$out/lmi" >"$out/lmi.txt"
 cert pendulum examples/convex/pendulum_poly.json --controller "$out/lmi/pendulum.hpp"
 basin pendulum examples/convex/pendulum_poly.json "$out/pendulum/pendulum_poly.roa.json" \
   --controller "$out/lmi/pendulum.hpp" --basin x3=-0.2:0.2,x4=-0.5:0.5 --x0 0,0,0,0 --samples 4000 --seed 1 \

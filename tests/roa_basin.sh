@@ -51,7 +51,7 @@ check three      "$ex/three_state.json" ""      "--basin x1=-3:3,x2=-3:3,x3=-3:3
 check box        "$ex/x1x2_box.json" ""         "$B2 --t-end 20"
 
 # the pendulum: the LMI controller of examples/convex/pendulum.json on its polynomial model
-if "$tfgen" lmi "$src/examples/convex/pendulum.json" --out "$tmp/lmi" >"$tmp/lmi.txt" 2>&1; then
+if "$tfgen" lmi "$src/examples/convex/pendulum.json" --decay 1 --out "$tmp/lmi" >"$tmp/lmi.txt" 2>&1; then
   check pendulum "$src/examples/convex/pendulum_poly.json" "--controller '$tmp/lmi/pendulum.hpp'" \
     "--controller '$tmp/lmi/pendulum.hpp' --basin x1=-0.05:0.05,x2=-0.05:0.05,x3=-0.05:0.05,x4=-0.05:0.05 --samples 400 --bound 100 --t-end 20"
 else bad "tfgen lmi pendulum: $(tail -2 "$tmp/lmi.txt")"; fi
