@@ -11,7 +11,7 @@
 set -u
 tfgen=$1; tfsim=$2; src=$3; work=$4
 if ! command -v mkoctfile >/dev/null || ! command -v octave-cli >/dev/null; then
-  echo "mex: SKIP: mkoctfile or octave-cli not found (scripts/setup.sh installs octave and liboctave-dev)"
+  echo "mex: SKIP: mkoctfile or octave-cli not found (scripts/setup.sh --tests installs octave and liboctave-dev)"
   exit 77
 fi
 rm -rf "$work"; mkdir -p "$work"

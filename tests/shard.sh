@@ -19,7 +19,7 @@ ex=$src/examples/convex
 fails=0
 ok() { echo "ok: $*"; }
 bad() { echo "FAIL: $*"; fails=$((fails+1)); }
-command -v parallel >/dev/null || { echo "FAIL: GNU parallel is not installed (scripts/setup.sh)"; exit 1; }
+command -v parallel >/dev/null || { echo "FAIL: GNU parallel is not installed (scripts/setup.sh --tests)"; exit 1; }
 
 # same REF OUT: the two trees hold the same files with the same bytes, but
 # timing.json (wall times, by design) and in the sensitivity report's run
