@@ -249,19 +249,11 @@ int run_lmi(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   const std::string sub = argc > 1 ? argv[1] : "";
-  try {
+  return run_with_verdict([&] {
     if (sub == "lmi") return run_lmi(argc, argv);
     if (sub == "analyze") return run_analyze(argc, argv);
     return run_sos(argc, argv);
-  } catch (const VerdictError& e) {
-    std::fflush(stdout);
-    std::fprintf(stderr, "tfgen: %s: %s\n", verdict_word(e.verdict), e.what());
-    return exit_code(e.verdict);
-  } catch (const std::exception& e) {
-    std::fflush(stdout);
-    std::fprintf(stderr, "tfgen: error: %s\n", e.what());
-    return kExitBadInput;
-  }
+  });
 }
 
 }  // namespace tfgen::convex

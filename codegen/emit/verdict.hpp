@@ -10,6 +10,7 @@
 //                    the message says what was tried, never "does not exist"       exit 3
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -46,5 +47,23 @@ struct NotEstablished : VerdictError {
 struct Refuted : VerdictError {
   explicit Refuted(const std::string& what) : VerdictError(Verdict::Refuted, what) {}
 };
+
+// Runs a certifying command and maps how it ends to its line and exit code:
+// a VerdictError to "tfgen: refuted: ..." / "tfgen: not established: ...",
+// any other exception to "tfgen: error: ..." (bad input, exit 2).
+template <class Command>
+int run_with_verdict(Command&& command) {
+  try {
+    return command();
+  } catch (const VerdictError& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "tfgen: %s: %s\n", verdict_word(e.verdict), e.what());
+    return exit_code(e.verdict);
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "tfgen: error: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
 
 }  // namespace tfgen

@@ -201,17 +201,7 @@ int run_roa(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run_roa(argc, argv);
-  } catch (const VerdictError& e) {
-    std::fflush(stdout);
-    std::fprintf(stderr, "tfgen: %s: %s\n", verdict_word(e.verdict), e.what());
-    return exit_code(e.verdict);
-  } catch (const std::exception& e) {
-    std::fflush(stdout);
-    std::fprintf(stderr, "tfgen: error: %s\n", e.what());
-    return kExitBadInput;
-  }
+  return run_with_verdict([&] { return run_roa(argc, argv); });
 }
 
 }  // namespace tfgen::roa

@@ -3,6 +3,7 @@
 # simulation core only; `tfsim state` (cli/) generates the plant.
 add_library(tfgen_state STATIC
   system.cpp     # the loop from two generated evals: plant and controller
+  labels.cpp     # names beside values in summary.json and report.md
   run.cpp        # one run: outcome, time to converge, max |u|, min G
   portrait.cpp   # boundary starts and equilibria (Figures 6.3-6.5, 7.1)
   basin.cpp      # the seeded Monte Carlo over initial states

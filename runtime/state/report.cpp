@@ -1,4 +1,5 @@
 // report.md of a `tfsim state` study (study.hpp).
+#include "state/labels.hpp"
 #include "state/study.hpp"
 
 #include <fmt/format.h>
@@ -8,20 +9,6 @@
 namespace tfgen::rt::state {
 
 namespace {
-
-std::string g4(double v) { return std::isnan(v) ? "-" : fmt::format("{:.4g}", v); }
-
-std::string point(const std::vector<std::string>& names, const std::vector<double>& v) {
-  std::string s;
-  for (std::size_t k = 0; k < v.size(); ++k) s += fmt::format("{}{} = {}", k ? ", " : "", names[k], g4(v[k]));
-  return s.empty() ? "-" : s;
-}
-
-std::vector<std::string> param_names(const System& sys) {
-  std::vector<std::string> n;
-  for (const auto& p : sys.problem().parameters) n.push_back(p.name);
-  return n;
-}
 
 // "p = 0.7" (bold), the heading of one parameter value's results.
 std::string at_p(const System& sys, const std::vector<double>& p) {

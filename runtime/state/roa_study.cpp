@@ -3,6 +3,8 @@
 // {V = gamma} of the figures (spec region-of-attraction.md section 5).
 #include "state/study.hpp"
 
+#include "state/labels.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -14,18 +16,6 @@ using nlohmann::ordered_json;
 namespace {
 
 constexpr std::size_t kListed = 10;  // failures listed per basin
-
-ordered_json named(const std::vector<std::string>& names, const std::vector<double>& v) {
-  ordered_json j = ordered_json::object();
-  for (std::size_t k = 0; k < names.size(); ++k) j[names[k]] = v[k];
-  return j;
-}
-
-std::vector<std::string> param_names(const System& sys) {
-  std::vector<std::string> n;
-  for (const auto& p : sys.problem().parameters) n.push_back(p.name);
-  return n;
-}
 
 bool run_inside(const Study& st, const TrajectoryRun& r) { return st.roa->inside(r.x0.data(), r.p.data()); }
 
@@ -57,11 +47,6 @@ ordered_json basin_roa_json(const Study& st, const BasinRun& b) {
   return j;
 }
 
-std::string point(const std::vector<std::string>& names, const std::vector<double>& v) {
-  std::string s;
-  for (std::size_t k = 0; k < v.size(); ++k) s += fmt::format("{}{} = {:.4g}", k ? ", " : "", names[k], v[k]);
-  return s;
-}
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include "state/study.hpp"
 
+#include "state/labels.hpp"
+
 #include "sim/plots.hpp"
 
 #include <fmt/format.h>
@@ -17,18 +19,6 @@ namespace {
 
 // A JSON number, or null for NaN (JSON has no NaN).
 ordered_json num(double v) { return std::isnan(v) ? ordered_json(nullptr) : ordered_json(v); }
-
-ordered_json named(const std::vector<std::string>& names, const std::vector<double>& v) {
-  ordered_json j = ordered_json::object();
-  for (std::size_t k = 0; k < names.size(); ++k) j[names[k]] = v[k];
-  return j;
-}
-
-std::vector<std::string> param_names(const System& sys) {
-  std::vector<std::string> n;
-  for (const auto& p : sys.problem().parameters) n.push_back(p.name);
-  return n;
-}
 
 ordered_json stats_json(const System& sys, const RunStats& s) {
   ordered_json j;
