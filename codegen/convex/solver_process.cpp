@@ -1,6 +1,7 @@
 // The CSDP child process: scratch directory, signals, wall-clock limit.
 #include "convex/solver_process.hpp"
 
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -8,10 +9,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <stdexcept>
 
@@ -64,10 +65,6 @@ std::string temp_root() {
   return t && *t ? t : "/tmp";
 }
 
-void sleep_ms(long ms) {
-  timespec ts{0, ms * 1000000L};
-  while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {}
-}
 
 }  // namespace
 
@@ -88,32 +85,44 @@ ScratchDir::~ScratchDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
+// The child holds the write end of a pipe until it exits: the parent
+// sleeps in poll() on the read end (end of file the moment the child is
+// gone, whatever its exit), not in a polling loop that adds up to 20 ms to
+// every solve, and kills the child when the clock reaches the limit.
 ChildExit run_child_process(const std::function<void()>& body, double limit_s) {
+  int fd[2];
+  if (pipe(fd) != 0) throw std::runtime_error("cannot start the SDP solver (pipe failed)");
   std::fflush(nullptr);
   const auto t0 = std::chrono::steady_clock::now();
   const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("cannot start the SDP solver (fork failed)");
+  if (pid < 0) {
+    close(fd[0]), close(fd[1]);
+    throw std::runtime_error("cannot start the SDP solver (fork failed)");
+  }
   if (pid == 0) {
+    close(fd[0]);
     for (int sig : kSignals) signal(sig, SIG_DFL);
     body();
     _exit(94);
   }
+  close(fd[1]);
   g_child = pid;
   ChildExit out;
-  long nap = 1;  // ms: short solves are not slowed, long ones polled every 20 ms
   for (;;) {  // the clock first: at the limit the child is killed, finished or not
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (out.seconds >= limit_s) {
       kill(pid, SIGKILL);
-      while (waitpid(pid, &out.wstatus, 0) < 0 && errno == EINTR) {}
       out.timed_out = true;
       break;
     }
-    const pid_t r = waitpid(pid, &out.wstatus, WNOHANG);
-    if (r == pid || (r < 0 && errno != EINTR)) break;
-    sleep_ms(nap);
-    nap = std::min(nap * 2, 20L);
+    pollfd p{fd[0], POLLIN, 0};
+    const double left_ms = std::ceil((limit_s - out.seconds) * 1000);
+    const int r = poll(&p, 1, static_cast<int>(std::min(left_ms, 60000.0)));
+    if (r < 0 && errno != EINTR) throw std::runtime_error("cannot wait for the SDP solver (poll failed)");
+    if (r > 0) break;  // end of file (or data, which the child never writes): it has exited
   }
+  close(fd[0]);
+  while (waitpid(pid, &out.wstatus, 0) < 0 && errno == EINTR) {}
   g_child = 0;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
