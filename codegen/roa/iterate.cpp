@@ -5,6 +5,9 @@
 //   (b) lambda, mu fixed: V of the given degree and beta by
 //       (x'x)^d (V - 1) + lambda V' SOS, (x'x)^k (q - beta) - mu (1 - V) SOS,
 //       V - eps sum_k (x'x)^k SOS, -(quadratic part of V') - eps x'x SOS; max beta.
+// k = deg V / 2: both terms of the beta constraint have degree deg V + 2 with
+// mu quadratic (k + 1 makes the program of degree deg V + 4, and gave no
+// larger beta on the examples).
 // Each round keeps the previous V feasible, so beta does not decrease.
 #include "roa/iterate.hpp"
 
@@ -125,7 +128,7 @@ GiNaC::ex rounded(const Ctx& c, const GiNaC::ex& V) {
 }  // namespace
 
 Search search_V(const ClosedLoop& cl, const GiNaC::ex& V0, int degree, int iterations, int d, const std::string& shape) {
-  Ctx c{cl, cl.x(), cl.xp(), shape.empty() ? V0 : parse_V(cl, shape, "--shape"), degree, 0, degree / 2 + 1, {}, {}, {}};
+  Ctx c{cl, cl.x(), cl.xp(), shape.empty() ? V0 : parse_V(cl, shape, "--shape"), degree, 0, degree / 2, {}, {}, {}};
   if (!quadratic_matrix(c.q, c.x, cl.pr.p).size() || !convex::ldl_definiteness(quadratic_matrix(c.q, c.x, cl.pr.p)).pd)
     throw InputError("--shape: q must be a positive-definite quadratic form in the states");
   for (const auto& m : convex::monomials(static_cast<int>(c.xp.size()), 2, degree))
@@ -142,7 +145,7 @@ Search search_V(const ClosedLoop& cl, const GiNaC::ex& V0, int degree, int itera
   int stale = 0;
   int rounds = 0;
   for (int it = 0; it < iterations; ++it) {
-    const LevelOpt L = optimise_level(cl, V, it == 0 ? default_d(cl, V) : c.d, kBack);
+    const LevelOpt L = optimise_level(cl, V, it == 0 ? default_d(cl, V) : c.d, kBack, it == 0 ? 0 : 1);
     if (!L.ok || !(L.gamma > 0)) {
       std::printf("V-s iteration %d: stopped at (R1): %s\n", it + 1, L.ok ? "gamma not positive" : L.why.c_str());
       break;

@@ -61,8 +61,10 @@ struct LevelOpt {
   std::string why;
 };
 // With back > 0: gamma = gamma* (1 - back) and lambda of the maximal-margin
-// solve there (an interior point), when it is solved.
-LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d, double back = 0);
+// solve there (an interior point), when it is solved. known > 0: a level the
+// caller knows feasible (the V step's 1): when the maximisation is not solved
+// (CSDP can stall at the optimum's degenerate face), gamma* = known.
+LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d, double back = 0, double known = 0);
 // The monomials of lambda: degree 0 .. 2d + deg V - deg V' (with_p: in x and p, else in x).
 std::vector<Mono> lambda_monomials(const ClosedLoop& cl, const GiNaC::ex& V, int d, bool with_p = false);
 

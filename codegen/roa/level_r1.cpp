@@ -97,20 +97,22 @@ std::vector<Mono> lambda_monomials(const ClosedLoop& cl, const GiNaC::ex& V, int
   return ms;
 }
 
-LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d, double back) {
+LevelOpt optimise_level(const ClosedLoop& cl, const GiNaC::ex& V, int d, double back, double known) {
   const R1 r = r1_data(cl, V, d);
   const Solution s = solve(r1_program(r, std::nullopt));
   LevelOpt o;
-  if (!s.ok()) return o.why = unsolved_text(s, "(R1), max gamma"), o;
+  const bool fallback = !s.ok() && known > 0 && back > 0;
+  if (!s.ok() && !fallback) return o.why = unsolved_text(s, "(R1), max gamma"), o;
   o.ok = true;
-  o.gamma = s.v[0];
-  o.lambda.assign(s.v.begin() + 1, s.v.end());
+  o.gamma = fallback ? known : s.v[0];
+  if (!fallback) o.lambda.assign(s.v.begin() + 1, s.v.end());
   if (back <= 0 || !(o.gamma > 0)) return o;
   double l1 = 0;
   for (double v : o.lambda) l1 += std::abs(v);
   Program p = r1_program(r, round_sig(o.gamma * (1 - back), 12));  // an interior lambda: slack for the V step
-  p.bound = 10 * l1 + 1;
+  if (!fallback) p.bound = 10 * l1 + 1;
   const Solution m = solve(p);
+  if (fallback && (!m.ok() || m.t <= 0)) return LevelOpt{false, 0, {}, unsolved_text(s, "(R1), max gamma")};
   if (!m.ok() || m.t <= 0) return o;
   o.gamma = cln::double_approx(round_sig(o.gamma * (1 - back), 12));
   o.lambda = m.v;
