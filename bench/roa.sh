@@ -6,6 +6,8 @@
 # degrees 4 and 6, on the examples and on the ring family of
 # bench/roa_family.py for n = 2..6. One run each; a run longer than
 # ROA_BENCH_TIMEOUT seconds (default 300) is stopped and shown as "> T s".
+# ROA_BENCH_RING: the ring sizes (default "2 3 4 5 6"); ROA_BENCH_EXAMPLES=0
+# leaves out the examples' table.
 # Usage: bench/roa.sh [path/to/tfgen]   (prints Markdown)
 set -uo pipefail
 tfgen=${1:-build/codegen/tfgen}
@@ -45,28 +47,47 @@ a, b = sys.argv[1], sys.argv[2]
 ok = lambda s: s.endswith(' s') and not s.startswith('>')
 print(f'{float(a[:-2]) / float(b[:-2]):.1f}x' if ok(a) and ok(b) else '-')" "$1" "$2"; }
 
-# row NAME MODE PROBLEM [ARGS...]: one line of a table (MODE: "fixed V", "degree 4", "degree 6")
+# rounds FILE: the V-s rounds of tfgen roa's line "... N round(s) ..." ("" when none)
+tfgen_rounds() { grep -o '[0-9]* round(s)' "$1" | head -1 | cut -d' ' -f1; }
+peer_rounds() { $py -c "import json
+try: print(json.load(open('$1')).get('iterations') or '')
+except Exception: print('')"; }
+
+# row NAME MODE PROBLEM [ARGS...]: one line of a table (MODE: "fixed V", "degree 4", "degree 6").
+# For the V-s iteration also tfgen with --iterations at the peer's number of
+# rounds (the same rounds: the two stopping rules differ).
 row() {
   local name=$1 mode=$2 file=$3; shift 3
   local extra=()
   case $mode in "degree 4") extra=(--degree 4) ;; "degree 6") extra=(--degree 6) ;; esac
-  local pt pg tt="-" tg="-"
+  local pt pg tt="-" tg="-" tr pr st="-" sr="-"
   pt=$(timed "$tmp/peer.json" $py "$here/roa_peer.py" "$file" "${extra[@]}" "$@")
   pg=$(peer_gamma "$tmp/peer.json")
+  pr=$(peer_rounds "$tmp/peer.json")
   if [ $have_tfgen -eq 1 ]; then
     rm -rf "$tmp/out"
     tt=$(timed "$tmp/tfgen.txt" "$tfgen" roa "$file" "${extra[@]}" "$@" --out "$tmp/out")
     tg=$(tfgen_gamma "$tmp/tfgen.txt")
+    tr=$(tfgen_rounds "$tmp/tfgen.txt")
+    [ -n "$tr" ] && tt="$tt ($tr)"
+    if [ ${#extra[@]} -gt 0 ] && [ -n "$pr" ]; then
+      rm -rf "$tmp/out"
+      st=$(timed "$tmp/tfgen_same.txt" "$tfgen" roa "$file" "${extra[@]}" "$@" --iterations "$pr" --out "$tmp/out")
+      sr=$(ratio "$pt" "$st")
+      st="$st ($(tfgen_rounds "$tmp/tfgen_same.txt"))"
+    fi
   fi
-  echo "| $name | $mode | $tt | $tg | $pt | $pg | $(ratio "$pt" "$tt") |"
+  [ -n "$pr" ] && [ ${#extra[@]} -gt 0 ] && pt="$pt ($pr)"
+  echo "| $name | $mode | $tt | $tg | $pt | $pg | $(ratio "${pt% (*}" "${tt% (*}") | $st | $sr |"
 }
 
 table_head() {
-  echo "| $1 | V | tfgen roa | gamma (tfgen, certified) | peer | gamma (peer, float) | peer / tfgen |"
-  echo "|---|---|---|---|---|---|---|"
+  echo "| $1 | V | tfgen roa (rounds) | gamma (tfgen, certified) | peer (rounds) | gamma (peer, float) | peer / tfgen | tfgen, the peer's rounds | peer / tfgen, same rounds |"
+  echo "|---|---|---|---|---|---|---|---|---|"
 }
 
 [ $have_tfgen -eq 1 ] || echo "($tfgen has no roa command: the peer alone)"
+if [ "${ROA_BENCH_EXAMPLES:-1}" != 0 ]; then
 echo
 table_head example
 ex=$src/examples/roa
@@ -77,21 +98,22 @@ done
 [ -e "$ex/x1x2.json" ] && row x1x2 "fixed V" "$ex/x1x2.json" --V "x1^2 + x2^2"
 if [ $have_tfgen -eq 1 ] && [ -e "$ex/x1x2_box.json" ]; then  # parameters: the peer has no Putinar multipliers
   tt=$(timed "$tmp/tfgen.txt" "$tfgen" roa "$ex/x1x2_box.json" --V "x1^2 + x2^2" --out "$tmp/out")
-  echo "| x1x2_box | fixed V | $tt | $(tfgen_gamma "$tmp/tfgen.txt") | (the peer has no Putinar multipliers) | | |"
+  echo "| x1x2_box | fixed V | $tt | $(tfgen_gamma "$tmp/tfgen.txt") | (the peer has no Putinar multipliers) | | | | |"
 fi
 if "$tfgen" lmi "$src/examples/convex/pendulum.json" --decay 1 --out "$tmp/pendulum" >/dev/null 2>&1; then
   if [ $have_tfgen -eq 1 ]; then  # tfgen reads the header, the peer its manifest
     pt=$(timed "$tmp/peer.json" $py "$here/roa_peer.py" "$src/examples/convex/pendulum_poly.json" --controller "$tmp/pendulum/pendulum.json")
     tt=$(timed "$tmp/tfgen.txt" "$tfgen" roa "$src/examples/convex/pendulum_poly.json" --controller "$tmp/pendulum/pendulum.hpp" --out "$tmp/out")
-    echo "| pendulum_poly | fixed V | $tt | $(tfgen_gamma "$tmp/tfgen.txt") | $pt | $(peer_gamma "$tmp/peer.json") | $(ratio "$pt" "$tt") |"
+    echo "| pendulum_poly | fixed V | $tt | $(tfgen_gamma "$tmp/tfgen.txt") | $pt | $(peer_gamma "$tmp/peer.json") | $(ratio "$pt" "$tt") | - | - |"
   else
     pt=$(timed "$tmp/peer.json" $py "$here/roa_peer.py" "$src/examples/convex/pendulum_poly.json" --controller "$tmp/pendulum/pendulum.json")
-    echo "| pendulum_poly | fixed V | - | - | $pt | $(peer_gamma "$tmp/peer.json") | - |"
+    echo "| pendulum_poly | fixed V | - | - | $pt | $(peer_gamma "$tmp/peer.json") | - | - | - |"
   fi
+fi
 fi
 echo
 table_head "ring, n"
-for n in 2 3 4 5 6; do
+for n in ${ROA_BENCH_RING:-2 3 4 5 6}; do
   $py "$here/roa_family.py" $n >"$tmp/ring$n.json"
   for mode in "fixed V" "degree 4" "degree 6"; do row "$n" "$mode" "$tmp/ring$n.json"; done
 done
