@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """The peer of bench/roa.sh: the region-of-attraction programs of
 shared/spec/region-of-attraction.md written the usual way, in SymPy +
-cvxopt, with the same formulation as `tfgen roa` and no certificate.
+cvxopt, no certificate: (R1) as `tfgen roa` has it; the V-s iteration in
+the spec's s-form (tfgen's keeps (R1) with its d in the V step, a program
+two degrees higher).
 
 - Fixed V (section 2): maximise gamma such that
       (x'x)^d (V - gamma) + lambda(x) V'(x)   is SOS                      (R1)
