@@ -6,8 +6,8 @@
 //       (x'x)^d (V - 1) + lambda V' SOS, (x'x)^k (q - beta) - mu (1 - V) SOS,
 //       V - eps sum_k (x'x)^k SOS, -(quadratic part of V') - eps x'x SOS; max beta.
 // k = deg V / 2: both terms of the beta constraint have degree deg V + 2 with
-// mu quadratic (k + 1 makes the program of degree deg V + 4, and gave no
-// larger beta on the examples).
+// mu quadratic (k + 1 makes the program of degree deg V + 4: on the examples
+// a beta larger by at most 0.4 %, for several times the solver's time).
 // Each round keeps the previous V feasible, so beta does not decrease.
 #include "roa/iterate.hpp"
 
