@@ -33,14 +33,13 @@ const tfgen::rt::Controller& ctl(const void* h) { return static_cast<const LoadR
 
 }  // namespace
 
-// Compiles (or finds in the cache) and loads `header`; with check_manifest,
-// first checks that the manifest NAME.json beside it describes the same
-// controller (sim/manifest.hpp). cache_dir, cxx: "" for the runtime's defaults.
+// Compiles (or finds in the cache) and loads `header`, once the manifest
+// NAME.json beside it is found to describe the same controller (sim/manifest.hpp). cache_dir, cxx: "" for the runtime's defaults.
 // The handle lives as long as the process (the shared object is never closed).
-API int tfgen_py_load(const char* header, const char* cache_dir, const char* cxx, int check_manifest, void** handle,
+API int tfgen_py_load(const char* header, const char* cache_dir, const char* cxx, void** handle,
                       char* err, int errlen) {
   try {
-    if (check_manifest) tfgen::rt::check_header_manifest(header, tfgen::rt::read_manifest(header), "header");
+    tfgen::rt::check_header_manifest(header, tfgen::rt::read_manifest(header), "header");
     tfgen::rt::CompileOptions opt;
     opt.cache_dir = cache_dir;
     opt.cxx = cxx;

@@ -14,7 +14,7 @@ def lib():
             raise ImportError("tfgen: no %s (build the target tfgen_python)" % path)
         so = ctypes.CDLL(path)  # ctypes.CDLL releases the GIL during every call
         c_p, c_int, c_ll, c_dp = ctypes.c_void_p, ctypes.c_int, ctypes.c_longlong, ctypes.POINTER(ctypes.c_double)
-        so.tfgen_py_load.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p, c_int,
+        so.tfgen_py_load.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p,
                                      ctypes.POINTER(c_p), ctypes.c_char_p, c_int]
         so.tfgen_py_load.restype = c_int
         so.tfgen_py_sizes.argtypes = [c_p, ctypes.POINTER(c_int)]
@@ -30,13 +30,13 @@ def lib():
     return _LIB
 
 
-def load(header, cache_dir, cxx, check_manifest):
+def load(header, cache_dir, cxx):
     """(handle, sizes) of the header compiled through the compile cache; ValueError on failure."""
     so = lib()
     handle = ctypes.c_void_p()
     err = ctypes.create_string_buffer(4096)
     rc = so.tfgen_py_load(os.fsencode(header), os.fsencode(cache_dir or ""), os.fsencode(cxx or ""),
-                          1 if check_manifest else 0, ctypes.byref(handle), err, len(err))
+                          ctypes.byref(handle), err, len(err))
     if rc != 0:
         raise ValueError("tfgen.load: " + err.value.decode("utf-8", "replace"))
     sizes = (ctypes.c_int * 9)()

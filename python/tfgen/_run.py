@@ -101,29 +101,36 @@ def generate(kind, problem=None, out=".", **options):
     args += ["--out", os.fspath(out)]
     for k, v in options.items():
         args += _option(k, v)
+    before = _snapshot(out)
     cmd, stdout, stderr, rc = run(args)
     if rc != 0:
         raise TfgenError(_last_line(stderr), rc, cmd)
-    return _written(kind, cmd, os.path.abspath(out), stdout)
+    after = _snapshot(out)
+    files = sorted(os.path.join(os.path.abspath(out), f) for f, st in after.items() if before.get(f) != st)
+    return _written(kind, cmd, os.path.abspath(out), files, stdout)
 
 
-def _written(kind, cmd, out, stdout):
-    files = []
-    for line in stdout.splitlines():
-        if line.startswith("wrote "):
-            p = line[len("wrote "):].strip()
-            files.append(os.path.abspath(p))
+def _snapshot(out):
+    """name → (inode, mtime) of the files in out: tfgen writes every file by
+    rename (a new inode), so a file it wrote differs even with the same bytes."""
+    try:
+        return {e.name: (e.inode(), e.stat().st_mtime_ns) for e in os.scandir(out) if e.is_file()}
+    except FileNotFoundError:
+        return {}
+
+
+def _written(kind, cmd, out, files, stdout):
     r = {"kind": kind, "command": cmd, "out": out, "files": files, "header": None,
          "manifest_path": None, "manifest": None, "certificate": None, "stdout": stdout}
     for f in files:
         if f.endswith(".roa.json") or f.endswith(".certificate.json"):
             r["certificate"] = f
-        elif f.endswith(".json") and r["manifest_path"] is None:
-            r["manifest_path"] = f
-    for f in files:
-        if f.endswith(".hpp") and not f.endswith(("_step.hpp", "_plant.hpp", "_sensitivity.hpp")):
+    for f in files:  # the controller's header (tfgen roa: the monitor NAME_roa.hpp)
+        if f.endswith(".hpp") and not f.endswith(("_step.hpp", "_plant.hpp")) and "_sens_" not in f:
             r["header"] = f
             break
+    if r["header"] and os.path.splitext(r["header"])[0] + ".json" in files:
+        r["manifest_path"] = os.path.splitext(r["header"])[0] + ".json"
     if r["manifest_path"]:
         with open(r["manifest_path"], encoding="utf-8") as fh:
             r["manifest"] = json.load(fh)

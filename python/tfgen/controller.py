@@ -17,15 +17,14 @@ def _as_doubles(what, a):
             raise ValueError("%s: not an array (%s)" % (what, str(e).splitlines()[0])) from None
     if a.dtype != np.float64:
         raise ValueError("%s: dtype %s, expected float64" % (what, a.dtype))
-    return np.ascontiguousarray(a)
+    return a if a.flags.c_contiguous else a.copy(order="C")
 
 
 class Controller:
     """A compiled controller: the slots of its header and a vectorised eval/jacobian.
 
     in_names, par_names, out_names: the slot names in slot order;
-    manifest: the manifest NAME.json beside the header (a dict), or None for a
-    header that has none (the monitor NAME_roa.hpp of tfgen roa);
+    manifest: the manifest NAME.json beside the header, as a dict;
     name, header, so_path, cache_key, cache_hit, compile_command, has_jacobian.
     """
 
@@ -34,16 +33,14 @@ class Controller:
         if not os.path.isfile(self.header):
             raise ValueError("tfgen.load: cannot read header %s" % header)
         man = os.path.splitext(self.header)[0] + ".json"
-        self.manifest = None
-        if os.path.exists(man):
-            try:
-                with open(man, encoding="utf-8") as f:
-                    self.manifest = json.load(f)
-            except (OSError, ValueError):
-                raise ValueError("tfgen.load: manifest %s is not valid JSON" % man) from None
-        elif not self.header.endswith("_roa.hpp"):
+        if not os.path.exists(man):
             raise ValueError("tfgen.load: no manifest %s beside the header" % man)
-        self._h, s = _native.load(self.header, cache_dir, cxx, self.manifest is not None)
+        try:
+            with open(man, encoding="utf-8") as f:
+                self.manifest = json.load(f)
+        except (OSError, ValueError):
+            raise ValueError("tfgen.load: manifest %s is not valid JSON" % man) from None
+        self._h, s = _native.load(self.header, cache_dir, cxx)
         self.n_in, self.n_par, self.n_out = s[0], s[1], s[2]
         self.has_jacobian, self.cache_hit = bool(s[3]), bool(s[4])
         self.in_names = tuple(_native.slot(self._h, 0, i) for i in range(self.n_in))
