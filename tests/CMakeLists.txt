@@ -348,6 +348,16 @@ add_test(NAME strict_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/strict_run.sh $<TAR
   $<TARGET_FILE:strict_ref> ${PROJECT_SOURCE_DIR})
 set_tests_properties(strict_run PROPERTIES TIMEOUT 900)
 
+# --- The Python package (docs/python.md) ---------------------------------------
+# pytest (tests/python): every kind generated and loaded, eval against the C++
+# eval bit for bit, jacobian against differences, bad shapes, dtypes and
+# headers refused with one line, and the numbers of examples/python.
+if(TARGET tfgen_python)
+  add_test(NAME python COMMAND ${TFGEN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES TIMEOUT 180 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TFGEN_PY_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work;CXX=${CMAKE_CXX_COMPILER}")
+endif()
+
 # --- Fuzz targets and their regression inputs (docs/testing.md) ---------------
 add_subdirectory(fuzz)
 

@@ -32,9 +32,10 @@ def test_basin_agrees_with_tfsim(generated, work):
                                "--controller", generated["sos"]["header"])
     assert rc == 0, out + err
     ref = re.search(r"tfsim state --basin: 2000 samples: converged (\d+), diverged (\d+), slow (\d+)", out)
-    mine = re.search(r"NumPy RK4 \(dt 0.005\): +2000 samples: converged (\d+), diverged (\d+), slow (\d+)", out)
+    mine = re.search(r"NumPy RK4 \(dt 0.01\): +2000 samples: converged (\d+), diverged (\d+), slow (\d+)", out)
     differ = re.search(r"outcomes differ: (\d+) of 2000", out)
-    assert ref and mine and differ, out
-    assert int(differ.group(1)) <= 10
+    same_t = re.search(r"the same sample time for (\d+) of (\d+) samples", out)
+    assert ref and mine and differ and same_t, out
+    assert int(differ.group(1)) <= 10 and int(same_t.group(2)) - int(same_t.group(1)) <= 10, out
     for a, b in zip(ref.groups(), mine.groups()):
         assert abs(int(a) - int(b)) <= 10, out
