@@ -36,3 +36,8 @@ target_compile_options(embedded_limits PRIVATE -O2 -Wall -Wextra)
 # (bench/tf.sh, bench/tf_peer.py).
 add_executable(tf_export tf_export.cpp)
 target_link_libraries(tf_export PRIVATE tfgen_tf)
+
+# The Python package's eval against the same loop in C++ (bench/python.sh).
+add_executable(python_loop python_loop.cpp)
+target_link_libraries(python_loop PRIVATE tfgen_sim)
+target_compile_options(python_loop PRIVATE -O2 -Wall -Wextra)

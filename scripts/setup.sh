@@ -5,7 +5,8 @@
 #   scripts/setup.sh --tests  also what the tests and benchmarks use: Catch2,
 #                             Google Benchmark, the SymPy/cvxopt/SciPy peers,
 #                             Octave (the MEX tests), GNU parallel, the
-#                             libFuzzer runtime and LLVM tools
+#                             libFuzzer runtime and LLVM tools, pytest (the
+#                             Python package's tests)
 set -euo pipefail
 tests=0
 for a in "$@"; do
@@ -22,7 +23,7 @@ main=(build-essential cmake pkg-config clang
       libboost-dev libsdp-dev gnuplot-nox)
 test=(catch2 libbenchmark-dev libclang-rt-14-dev llvm time
       python3-sympy python3-cvxopt python3-numpy python3-scipy
-      octave liboctave-dev parallel)
+      octave liboctave-dev parallel python3-pytest)
 pkgs=("${main[@]}")
 if [ "$tests" = 1 ]; then pkgs+=("${test[@]}"); fi
 $SUDO apt-get update -qq

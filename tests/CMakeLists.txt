@@ -354,7 +354,7 @@ set_tests_properties(strict_run PROPERTIES TIMEOUT 900)
 # headers refused with one line, and the numbers of examples/python.
 if(TARGET tfgen_python)
   add_test(NAME python COMMAND ${TFGEN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python PROPERTIES TIMEOUT 180 ENVIRONMENT
+  set_tests_properties(python PROPERTIES TIMEOUT 120 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TFGEN_PY_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work;CXX=${CMAKE_CXX_COMPILER}")
 endif()
 

@@ -56,9 +56,10 @@ def _ptr(a):
     return a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
 
 
-def eval_batch(handle, x, par, out):
-    lib().tfgen_py_eval(handle, _ptr(x), _ptr(par), par.shape[0], x.shape[0], _ptr(out))
+def eval_batch(handle, x, par, out, n):
+    """out (n x N_OUT) = eval at the n rows of x; par has 1 or n rows."""
+    lib().tfgen_py_eval(handle, _ptr(x), _ptr(par), par.shape[0], n, _ptr(out))
 
 
-def jacobian_batch(handle, x, par, jac):
-    lib().tfgen_py_jacobian(handle, _ptr(x), _ptr(par), par.shape[0], x.shape[0], _ptr(jac))
+def jacobian_batch(handle, x, par, jac, n):
+    lib().tfgen_py_jacobian(handle, _ptr(x), _ptr(par), par.shape[0], n, _ptr(jac))

@@ -75,21 +75,34 @@ class Controller:
             par = np.zeros((1, 1))  # a valid pointer; nothing is read
         return x, par, single
 
-    def eval(self, x, par=None):
-        """out[p] = eval(x[p], par[p] or par): x (N, N_IN) → (N, N_OUT); x (N_IN,) → (N_OUT,)."""
-        x, par, single = self._args("eval", x, par)
-        out = np.empty((x.shape[0], self.n_out))
-        _native.eval_batch(self._h, x, par, out)
-        return out[0] if single else out
+    def _out(self, fn, out, shape):
+        """A new array of the shape, or out when it is one (float64, C-contiguous, that shape)."""
+        if out is None:
+            return np.empty(shape)
+        if not isinstance(out, np.ndarray) or out.dtype != np.float64 or out.shape != shape or not out.flags.c_contiguous \
+                or not out.flags.writeable:
+            raise ValueError("%s: out must be a writeable C-contiguous float64 array of shape %s, got %s" % (
+                fn, shape, "%s %s" % (out.dtype, out.shape) if isinstance(out, np.ndarray) else type(out).__name__))
+        return out
 
-    def jacobian(self, x, par=None):
-        """d out / d in: x (N, N_IN) → (N, N_OUT, N_IN); x (N_IN,) → (N_OUT, N_IN)."""
+    def eval(self, x, par=None, out=None):
+        """out[p] = eval(x[p], par[p] or par): x (N, N_IN) → (N, N_OUT); x (N_IN,) → (N_OUT,).
+        out: an array of that shape to write into (no allocation), returned."""
+        x, par, single = self._args("eval", x, par)
+        res = self._out("eval", out, (self.n_out,) if single else (x.shape[0], self.n_out))
+        _native.eval_batch(self._h, x, par, res, x.shape[0])
+        return res
+
+    def jacobian(self, x, par=None, out=None):
+        """d out / d in: x (N, N_IN) → (N, N_OUT, N_IN); x (N_IN,) → (N_OUT, N_IN).
+        out: an array of that shape to write into, returned."""
         if not self.has_jacobian:
             raise ValueError("jacobian: %s has no jacobian (generate it with jacobian=True, tfgen --jacobian)" % self.name)
         x, par, single = self._args("jacobian", x, par)
-        jac = np.empty((x.shape[0], self.n_out, self.n_in))
-        _native.jacobian_batch(self._h, x, par, jac)
-        return jac[0] if single else jac
+        shape = (self.n_out, self.n_in) if single else (x.shape[0], self.n_out, self.n_in)
+        res = self._out("jacobian", out, shape)
+        _native.jacobian_batch(self._h, x, par, res, x.shape[0])
+        return res
 
     def slot(self, kind, name):
         """Index of a slot by name: kind 'in', 'par' or 'out'."""

@@ -122,11 +122,21 @@ def test_refused_shapes_and_dtypes(loaded):
         (lambda: c.jacobian(x.astype(np.float32), par), r"jacobian: x: dtype float32"),
         (lambda: c.jacobian(np.zeros((4, 1)), par), r"jacobian: x has shape \(4, 1\)"),
         (lambda: loaded["roa"].jacobian(np.zeros(2)), r"jacobian: vdp_roa has no jacobian"),
+        (lambda: c.eval(x, par, out=np.empty((4, c.n_out + 1))), r"eval: out must be a writeable C-contiguous float64 array of shape \(4, %d\), got float64 \(4, %d\)" % (c.n_out, c.n_out + 1)),
+        (lambda: c.eval(x, par, out=np.empty((4, c.n_out), dtype=np.float32)), r"eval: out must be .* got float32"),
+        (lambda: c.eval(x, par, out=np.empty((c.n_out, 4)).T), r"eval: out must be a writeable C-contiguous"),
+        (lambda: c.eval(x, par, out=[0.0] * c.n_out), r"eval: out must be .* got list"),
+        (lambda: c.jacobian(x, par, out=np.empty((4, c.n_in, c.n_out))), r"jacobian: out must be .* shape \(4, %d, %d\)" % (c.n_out, c.n_in)),
     ]
     for call, want in bad:
         with pytest.raises(ValueError, match=want) as e:
             call()
         one_line(e)
+    # out=: written in place and returned, equal to a new array's.
+    xr = np.random.default_rng(3).uniform(0.5, 1.5, (4, c.n_in))
+    buf, jbuf = np.full((4, c.n_out), np.nan), np.full((4, c.n_out, c.n_in), np.nan)
+    assert c.eval(xr, par, out=buf) is buf and (buf == c.eval(xr, par)).all()
+    assert c.jacobian(xr, par, out=jbuf) is jbuf and (jbuf == c.jacobian(xr, par)).all()
     # Accepted: a list of floats, a non-contiguous array, N = 0.
     assert c.eval([0.0] * c.n_in, par).shape == (c.n_out,)
     wide = np.zeros((4, 2 * c.n_in))[:, ::2]
