@@ -11,7 +11,9 @@ if(NOT TFGEN_PYTHON_INSTALL_DIR)
   execute_process(COMMAND ${TFGEN_PYTHON} -c "import sys; print('%d.%d' % sys.version_info[:2])"
                   OUTPUT_VARIABLE py_version OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE py_rc)
   if(NOT py_rc EQUAL 0)
-    message(FATAL_ERROR "TFGEN_BUILD_PYTHON: cannot run TFGEN_PYTHON=${TFGEN_PYTHON}")
+    message(WARNING "tfgen: not building the Python package: cannot run TFGEN_PYTHON=${TFGEN_PYTHON} "
+                    "(set it, or -DTFGEN_BUILD_PYTHON=OFF)")
+    return()
   endif()
   # Debian's python3 reads PREFIX/lib/python3.X/dist-packages for /usr/local.
   set(TFGEN_PYTHON_INSTALL_DIR lib/python${py_version}/dist-packages)
