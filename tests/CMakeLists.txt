@@ -355,7 +355,7 @@ set_tests_properties(strict_run PROPERTIES TIMEOUT 900)
 if(TARGET tfgen_python)
   add_test(NAME python COMMAND ${TFGEN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python PROPERTIES TIMEOUT 120 ENVIRONMENT
-    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TFGEN_PY_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work;TFGEN_BUILD_DIR=${PROJECT_BINARY_DIR};TFGEN_CMAKE=${CMAKE_COMMAND};CXX=${CMAKE_CXX_COMPILER}")
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;TFGEN_PY_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work;TFGEN_BUILD_DIR=${PROJECT_BINARY_DIR};TFGEN_CMAKE=${CMAKE_COMMAND};CXX=${CMAKE_CXX_COMPILER}")
 endif()
 
 # --- Fuzz targets and their regression inputs (docs/testing.md) ---------------

@@ -48,7 +48,7 @@ def test_load_every_kind(loaded, generated, kind):
     else:
         assert list(c.in_names) == m["states"] and c.out_names == ("V",) and c.par_names == ()
     assert c.has_jacobian == (kind != "roa")
-    assert os.path.isfile(c.so_path) and c.so_path.startswith(os.environ["TFGEN_CACHE_DIR"])
+    assert os.path.isfile(c.so_path) and c.so_path.startswith(os.path.abspath(os.environ["TFGEN_CACHE_DIR"]))
     again = tfgen.load(generated[kind]["header"])
     assert again.cache_hit and again.so_path == c.so_path  # the second load does not compile
 
