@@ -4,8 +4,9 @@
 #                             libraries of tfgen and tfsim, CSDP, gnuplot
 #   scripts/setup.sh --tests  also what the tests and benchmarks use: Catch2,
 #                             Google Benchmark, the SymPy/cvxopt/SciPy peers,
-#                             Octave (the MEX tests), GNU parallel, the
-#                             libFuzzer runtime and LLVM tools
+#                             Octave (the MEX tests), GNU parallel, Slurm
+#                             and munge (a one-node cluster for the job
+#                             array), the libFuzzer runtime and LLVM tools
 set -euo pipefail
 tests=0
 for a in "$@"; do
@@ -22,7 +23,7 @@ main=(build-essential cmake pkg-config clang
       libboost-dev libsdp-dev gnuplot-nox)
 test=(catch2 libbenchmark-dev libclang-rt-14-dev llvm time
       python3-sympy python3-cvxopt python3-numpy python3-scipy
-      octave liboctave-dev parallel)
+      octave liboctave-dev parallel slurm-wlm munge)
 pkgs=("${main[@]}")
 if [ "$tests" = 1 ]; then pkgs+=("${test[@]}"); fi
 $SUDO apt-get update -qq

@@ -288,6 +288,13 @@ add_test(NAME roa_basin COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roa_basin.sh $<TARGE
 # missing, duplicated and foreign shards, bad --shard values: exit 2.
 add_test(NAME shard COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shard.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(shard PROPERTIES TIMEOUT 600)
+# The Slurm job array (docs/scale-out.md): a one-node cluster started and
+# stopped by the test (scripts/slurm_local.sh), scripts/slurm_sweep.sbatch
+# submitting a basin and a sensitivity sweep as arrays of 4 with an afterok
+# merge: the merged reports are the unsharded bytes; a failed task cancels
+# the merge; that task rerun alone and merged by hand gives the bytes again.
+add_test(NAME slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES TIMEOUT 600)
 # docs/convex-loops.md is what scripts/state_report.sh writes (figures: written).
 add_test(NAME docs_state_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/state_report.sh

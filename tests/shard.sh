@@ -22,36 +22,9 @@ bad() { echo "FAIL: $*"; fails=$((fails+1)); }
 command -v parallel >/dev/null || { echo "FAIL: GNU parallel is not installed (scripts/setup.sh --tests)"; exit 1; }
 
 # same REF OUT: the two trees hold the same files with the same bytes, but
-# timing.json (wall times, by design) and in the sensitivity report's run
-# directories the keys of summary.json that describe the process that ran
-# the run: its wall times, the compile cache's hit and the absolute path of
-# the controller header it loaded (in that shard's --out).
-same() {
-  $py - "$1" "$2" <<'EOF'
-import json, os, sys
-ref, out = sys.argv[1], sys.argv[2]
-def files(root):
-    return sorted(os.path.relpath(os.path.join(d, f), root) for d, _, fs in os.walk(root) for f in fs)
-a, b = files(ref), files(out)
-if a != b:
-    print("files differ:", sorted(set(a) ^ set(b))); sys.exit(1)
-def summary(path):  # a run of the sensitivity report: without what describes its process
-    j = json.load(open(path))
-    for k in ("wall_seconds", "sim_seconds_per_wall_second"): j.get("run", {}).pop(k, None)
-    for k in ("cache_hit", "compile_seconds", "header"): j.get("controller", {}).pop(k, None)
-    return j
-n = 0
-for f in a:
-    if os.path.basename(f) == "timing.json": continue
-    p, q = os.path.join(ref, f), os.path.join(out, f)
-    if os.path.basename(f) == "summary.json" and os.path.exists(os.path.join(os.path.dirname(p), "sensitivity.csv")):
-        if summary(p) != summary(q): print("differs:", f); sys.exit(1)
-    elif open(p, "rb").read() != open(q, "rb").read():
-        print("differs:", f); sys.exit(1)
-    n += 1
-print(n)
-EOF
-}
+# timing.json and the process keys of the sensitivity runs' summary.json
+# (tests/same_tree.py).
+same() { $py "$src/tests/same_tree.py" "$1" "$2"; }
 
 # sweep NAME SHARD_ARGS... -- UNSHARDED COMMAND...: runs the command into
 # $tmp/NAME/out (then moved to ref), as shards 1..4 through GNU parallel
