@@ -19,6 +19,8 @@
 
 SLURM_LOCAL=""
 SLURM_LOCAL_PIDS=()
+# The daemons are in /usr/sbin, which is not on a user's PATH on Debian.
+case ":$PATH:" in *:/usr/sbin:*) ;; *) PATH=$PATH:/usr/sbin:/sbin ;; esac
 
 slurm_local_log() { echo "slurm_local: $*" >&2; }
 
@@ -130,7 +132,10 @@ slurm_local_logs() {
 # removes $SLURM_LOCAL. Safe to call twice.
 slurm_local_stop() {
   [ -n "$SLURM_LOCAL" ] || return 0
-  if [ ${#SLURM_LOCAL_PIDS[@]} -ge 2 ] && scontrol ping >/dev/null 2>&1; then
+  # Only this cluster's jobs: SLURM_CONF must be its configuration (never
+  # the machine's own cluster), and its slurmctld must be running.
+  if [ ${#SLURM_LOCAL_PIDS[@]} -ge 2 ] && [ "${SLURM_CONF:-}" = "$SLURM_LOCAL/etc/slurm.conf" ] \
+     && scontrol ping >/dev/null 2>&1; then
     scancel --user="$(id -un)" 2>/dev/null
     slurm_local_wait 15 test -z "$(squeue -h 2>/dev/null)"
   fi

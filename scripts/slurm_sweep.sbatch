@@ -25,7 +25,8 @@ set -euo pipefail
 export TFSIM=${TFSIM:-tfsim}
 export OUT=${OUT:-runs/building-mc}
 export SHARDS=${SHARDS:-16}
-case "$SHARDS" in ''|*[!0-9]*|0) echo "slurm_sweep: error: SHARDS='$SHARDS' is not a whole number >= 1" >&2; exit 2 ;; esac
+[[ "$SHARDS" =~ ^0*[1-9][0-9]*$ ]] || { echo "slurm_sweep: error: SHARDS='$SHARDS' is not a whole number >= 1" >&2; exit 2; }
+SHARDS=$((10#$SHARDS))
 
 mode=task
 case "${1:-}" in submit|merge) mode=$1; shift ;; esac
@@ -62,7 +63,9 @@ case $mode in
     exec "$TFSIM" merge --out "$OUT" "${shards[@]}"
     ;;
   task)
-    : "${SLURM_ARRAY_TASK_ID:?run me with sbatch --array (or: bash $0 submit)}"
+    if [ -z "${SLURM_ARRAY_TASK_ID:-}" ]; then
+      echo "slurm_sweep: error: not a task of a job array (SLURM_ARRAY_TASK_ID unset): use bash $0 submit" >&2; exit 2
+    fi
     exec "$TFSIM" "${SWEEP[@]}" --shard "$SLURM_ARRAY_TASK_ID/$SHARDS" \
       --out "$OUT.shards/$SLURM_ARRAY_TASK_ID" --quiet
     ;;

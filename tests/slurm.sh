@@ -62,6 +62,16 @@ completed() {
 }
 
 work=$tmp/work; mkdir -p "$work"; cd "$work" || exit 1
+# Bad SHARDS, and a task run outside an array: exit 2, one line, nothing submitted.
+for v in 0 00 x -1 1.5 "1 2"; do
+  SHARDS=$v bash "$sbatch_script" submit >o 2>e; rc=$?
+  [ $rc -eq 2 ] && [ "$(wc -l <e)" -eq 1 ] && grep -q "SHARDS='$v' is not a whole number" e \
+    && ok "SHARDS='$v': exit 2, $(cat e)" || bad "SHARDS='$v': rc $rc: $(cat e)"
+done
+env -u SLURM_ARRAY_TASK_ID bash "$sbatch_script" >o 2>e; rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l <e)" -eq 1 ] && grep -q "not a task of a job array" e \
+  && ok "outside an array: exit 2, $(cat e)" || bad "outside an array: rc $rc: $(cat e)"
+[ -z "$(squeue -h --states=all)" ] || bad "a refused submit submitted: $(squeue --states=all)"
 "$tfgen" sos "$src/examples/convex/ex7_3.json" --out ctl >/dev/null || bad "tfgen sos ex7_3"
 # The sweeps, with paths relative to $work (the directory they are submitted from).
 basin=(state "$src/examples/convex/ex7_3.json" --controller ctl/ex7_3.hpp --param p=0.7,1.3 --basin x1=-2:2,x2=-2:2
