@@ -35,19 +35,22 @@ jobs_final() {  # ID...: every job (every task of an array) has ended
 until_final() { until jobs_final "$@"; do sleep 0.1; done; }
 all_completed() { ! for j in "$@"; do squeue -h --states=all -j "$j" -o %T; done | grep -qv '^COMPLETED$'; }
 
-# parallel_run SWEEP...: "SHARDS MERGE" seconds; the report in par.out.
+# parallel_run [setsid] SWEEP...: "SHARDS MERGE" seconds; the report in par.out.
+# With setsid, each shard in a session of its own (setsid -w), as Slurm's tasks are.
 parallel_run() {
+  local pre=()
+  [ "$1" = setsid ] && { pre=(setsid -w); shift; }
   rm -rf out out.shards par.out
   local t0 t1 t2; t0=$(now)
-  parallel --will-cite --halt now,fail=1 "$TFSIM" "$@" --shard {}/4 --out out.shards/{} --quiet ::: 1 2 3 4
+  parallel --will-cite --halt now,fail=1 "${pre[@]}" "$TFSIM" "$@" --shard {}/4 --out out.shards/{} --quiet ::: 1 2 3 4
   t1=$(now)
-  if [ "$TFSIM" = true ]; then true; else "$tfsim" merge --out out out.shards/{1,2,3,4} >/dev/null; mv out par.out; fi
+  if [ "$TFSIM" != true ]; then "$tfsim" merge --out out out.shards/{1,2,3,4} >/dev/null; mv out par.out; fi
   t2=$(now)
   echo "$t1 - $t0" "$t2 - $t1"
 }
-# slurm_run SWEEP...: "ARRAY MERGE" seconds; the report in out.
+# slurm_run SWEEP...: "ARRAY MERGE" seconds; the report in sl.out.
 slurm_run() {
-  rm -rf out out.shards slurm-*.out
+  rm -rf out out.shards sl.out slurm-*.out
   local t0 t1 t2 line a m; t0=$(now)
   line=$(OUT=out SHARDS=4 bash "$src/scripts/slurm_sweep.sbatch" submit "$@")
   a=$(echo "$line" | sed -n 's/^submitted array \([0-9]*\) .* and merge \([0-9]*\) into .*/\1/p')
@@ -55,38 +58,42 @@ slurm_run() {
   until_final "$a"; t1=$(now)
   until_final "$m"; t2=$(now)
   all_completed "$a" "$m" || { echo "slurm: a job failed: $line" >&2; tail -n 5 slurm-*.out >&2; exit 1; }
+  rm -rf sl.out; [ "$TFSIM" = true ] || mv out sl.out
   echo "$t1 - $t0" "$t2 - $t1"
 }
-# row LABEL SWEEP...: best of $reps of each engine, alternating.
+# row LABEL SWEEP...: best of $reps of each engine, taken in turn; one line per engine.
 row() {
   local label=$1; shift
-  local p s pb="" sb="" r
-  # The compile cache warm for both (the controller and plant of the sweep).
+  local p q s pb="" qb="" sb="" r
+  # The compile cache warm for all (the controller and plant of the sweep).
   if [ "$TFSIM" != true ]; then "$TFSIM" "$@" --shard 1/4 --out warm --quiet; rm -rf warm; fi
   for ((r = 0; r < reps; r++)); do
     p=$(parallel_run "$@"); pb="$pb$p;"
     s=$(slurm_run "$@"); sb="$sb$s;"
+    q=$(parallel_run setsid "$@"); qb="$qb$q;"
   done
   local same="" n
   if [ "$TFSIM" != true ]; then
-    n=$($py "$src/tests/same_tree.py" par.out out) && same="$n files" || { echo "merged reports differ: $n" >&2; exit 1; }
+    n=$($py "$src/tests/same_tree.py" par.out sl.out) && same="$n files" || { echo "merged reports differ: $n" >&2; exit 1; }
   fi
-  $py - "$label" "$pb" "$sb" "$same" <<'EOF'
+  $py - "$label" "$pb" "$qb" "$sb" "$same" <<'EOF'
 import sys
-label, pb, sb, same = sys.argv[1:]
-def best(runs):  # "a - b c - d;..." -> the run of least total wall time: (shards, merge)
+label, pb, qb, sb, same = sys.argv[1:]
+def best(runs):  # "t1 - t0 t2 - t1;..." -> the run of least total wall time: (shards, merge)
     out = []
     for r in filter(None, runs.split(";")):
         w = r.split()
         out.append((float(w[0]) - float(w[2]), float(w[3]) - float(w[5])))
     return min(out, key=sum)
-p, s = best(pb), best(sb)
-print(f"| {label} | {p[0]:.2f} | {p[1]:.2f} | {sum(p):.2f} | {s[0]:.2f} | {s[1]:.2f} | {sum(s):.2f} | {sum(s) / sum(p):.2f}x | {same} |")
+p = best(pb)
+for name, runs in (("GNU parallel", pb), ("GNU parallel, setsid -w", qb), ("Slurm array + afterok merge", sb)):
+    e = best(runs)
+    print(f"| {label} | {name} | {e[0]:.2f} | {e[1]:.2f} | {sum(e):.2f} | {sum(e) / sum(p):.2f}x | {same} |")
 EOF
 }
 
-echo "| sweep (4 shards) | parallel: shards s | merge s | total s | Slurm: array s | merge s | total s | Slurm / parallel | merged reports equal |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "| sweep (4 shards) | engine | shards s | merge s | total s | / GNU parallel | merged reports equal |"
+echo "|---|---|---|---|---|---|---|"
 export TFSIM=true
 row "empty (true)" x
 export TFSIM=$tfsim
