@@ -95,7 +95,9 @@ slurm_local_start() {
   SLURM_LOCAL=$(mktemp -d /tmp/tfgen-slurm.XXXXXX) || return 1
   local d=$SLURM_LOCAL
   mkdir -p "$d/etc" "$d/munge" "$d/run" "$d/state" "$d/spool" "$d/log"
-  chmod 755 "$d" "$d/run"; chmod 700 "$d/munge"
+  # munged refuses group- or world-writable directories on its paths: the
+  # modes explicit, whatever the umask.
+  chmod 755 "$d" "$d/etc" "$d/run" "$d/state" "$d/spool" "$d/log"; chmod 700 "$d/munge"
   head -c 1024 /dev/urandom >"$d/munge/munge.key"; chmod 400 "$d/munge/munge.key"
   munged -F --socket="$d/run/munge.sock" --key-file="$d/munge/munge.key" --pid-file="$d/run/munged.pid" \
     --seed-file="$d/munge/munged.seed" --log-file="$d/log/munged.log" 2>>"$d/log/munged.log" &
