@@ -15,10 +15,14 @@
 # the merge run there and read the same inputs (the problem file, the
 # controller header, the record). The environment (TFSIM, OUT, SHARDS,
 # TFGEN_CACHE_DIR, PATH) goes with the jobs (sbatch --export=ALL). To rerun a
-# failed task I: SHARDS=N OUT=DIR sbatch --array=I scripts/slurm_sweep.sbatch SWEEP...
+# failed task I, then merge by hand:
+#   SHARDS=N OUT=DIR sbatch --array=I scripts/slurm_sweep.sbatch SWEEP...
+#   SHARDS=N OUT=DIR bash scripts/slurm_sweep.sbatch merge
+# --time: the default sweep's draws cost 5 to 15 s each on one core
+# (docs/scale-out.md), 1 to 3 hours per shard of 16; set it for your sweep.
 #SBATCH --job-name=tfsim-sweep
 #SBATCH --cpus-per-task=1
-#SBATCH --time=02:00:00
+#SBATCH --time=06:00:00
 #SBATCH --output=slurm-%A_%a.out
 set -euo pipefail
 
