@@ -18,8 +18,9 @@
 # failed task I, then merge by hand:
 #   SHARDS=N OUT=DIR sbatch --array=I scripts/slurm_sweep.sbatch SWEEP...
 #   SHARDS=N OUT=DIR bash scripts/slurm_sweep.sbatch merge
-# --time: the default sweep's draws cost 5 to 15 s each on one core
-# (docs/scale-out.md), 1 to 3 hours per shard of 16; set it for your sweep.
+# --time: the default sweep's draws cost about 15 s each on one busy core
+# (docs/scale-out.md, "What a shard costs"): 2.6 hours per shard of 16.
+# Set it for your sweep.
 #SBATCH --job-name=tfsim-sweep
 #SBATCH --cpus-per-task=1
 #SBATCH --time=06:00:00
