@@ -36,6 +36,7 @@ slurm_local_wait() {
 # slurm_local_gone PID: the process has ended (a zombie until waited for counts as ended).
 slurm_local_gone() { ! kill -0 "$1" 2>/dev/null || [ "$(sed 's/.*) //' "/proc/$1/stat" 2>/dev/null | cut -c1)" = Z ]; }
 slurm_local_munge_ok() { munge -n -S "$SLURM_LOCAL/run/munge.sock" | unmunge -S "$SLURM_LOCAL/run/munge.sock"; }
+slurm_local_ctld_up() { [[ "$(scontrol ping 2>/dev/null)" == *'is UP'* ]]; }  # its exit status is 0 either way
 slurm_local_node_idle() { [ "$(sinfo -h -n "$(hostname -s)" -o %T)" = idle ]; }
 
 # slurm_local_conf NODE_LINE CTLD_PORT SLURMD_PORT: the slurm.conf of the cluster.
@@ -107,16 +108,62 @@ slurm_local_start() {
   # The node as slurmd sees it (CPUs, sockets, cores, threads, RealMemory).
   local node host; node=$(slurmd -C | head -1); host=$(hostname -s)
   [ "${node%% *}" = "NodeName=$host" ] || { slurm_local_log "error: slurmd -C names '${node%% *}', hostname -s '$host'"; return 1; }
-  local ports; ports=$(slurm_local_ports) || return 1
-  # shellcheck disable=SC2086
-  slurm_local_conf "$node" $ports >"$d/etc/slurm.conf"
   export SLURM_CONF=$d/etc/slurm.conf
-  slurmctld -D -f "$SLURM_CONF" >>"$d/log/slurmctld.out" 2>&1 &
-  SLURM_LOCAL_PIDS+=($!)
-  slurm_local_wait 20 scontrol ping || { slurm_local_log "error: slurmctld does not answer"; slurm_local_logs; return 1; }
-  slurmd -D -f "$SLURM_CONF" >>"$d/log/slurmd.out" 2>&1 &
-  SLURM_LOCAL_PIDS+=($!)
-  slurm_local_wait 30 slurm_local_node_idle || { slurm_local_log "error: node $host not idle"; slurm_local_logs; return 1; }
+  # A port can be taken between its choice and the bind: then the daemon
+  # ends at once, and both start again on two other ports.
+  local attempt rc
+  for attempt in 1 2 3; do
+    slurm_local_daemons "$node"; rc=$?
+    [ $rc -eq 0 ] && return 0
+    [ $rc -eq 2 ] && [ $attempt -lt 3 ] || break
+    slurm_local_log "a daemon ended at its start (attempt $attempt): again on other ports"
+    slurm_local_kill 1; rm -rf "${d:?}/state/"*
+  done
+  slurm_local_log "error: slurmctld and slurmd did not come up on node $host (attempt $attempt of 3)"
+  slurm_local_logs
+  return 1
+}
+
+# slurm_local_daemons NODE_LINE: writes slurm.conf on two free ports, starts
+# slurmctld (until scontrol ping answers), then slurmd (until the node is
+# idle); 2 if one of them ended first, 1 on a timeout.
+slurm_local_daemons() {
+  local ports pid
+  ports=$(slurm_local_ports) || return 1
+  # shellcheck disable=SC2086
+  slurm_local_conf "$1" $ports >"$SLURM_CONF"
+  slurmctld -D -f "$SLURM_CONF" >>"$SLURM_LOCAL/log/slurmctld.out" 2>&1 &
+  pid=$!; SLURM_LOCAL_PIDS+=("$pid")
+  slurm_local_until 20 "$pid" slurm_local_ctld_up || return $?
+  slurmd -D -f "$SLURM_CONF" >>"$SLURM_LOCAL/log/slurmd.out" 2>&1 &
+  pid=$!; SLURM_LOCAL_PIDS+=("$pid")
+  slurm_local_until 30 "$pid" slurm_local_node_idle
+}
+
+# slurm_local_until SECONDS PID CMD...: 0 once CMD succeeds, 2 if process
+# PID ended first, 1 after SECONDS.
+slurm_local_until() {
+  local end=$(( $(date +%s) + $1 )) pid=$2; shift 2
+  until "$@" >/dev/null 2>&1; do
+    slurm_local_gone "$pid" && return 2
+    [ "$(date +%s)" -ge "$end" ] && return 1
+    sleep 0.2
+  done
+}
+
+# slurm_local_kill FROM: stops the daemons started from index FROM of
+# SLURM_LOCAL_PIDS on (0 munged, then slurmctld, slurmd), last first, by
+# their ids: TERM, then KILL after 10 s.
+slurm_local_kill() {
+  local i p
+  for ((i = ${#SLURM_LOCAL_PIDS[@]} - 1; i >= $1; i--)); do
+    p=${SLURM_LOCAL_PIDS[i]}
+    if kill -TERM "$p" 2>/dev/null; then
+      slurm_local_wait 10 slurm_local_gone "$p" || kill -KILL "$p" 2>/dev/null
+    fi
+    wait "$p" 2>/dev/null
+  done
+  SLURM_LOCAL_PIDS=("${SLURM_LOCAL_PIDS[@]:0:$1}")
 }
 
 # Every log of the cluster, to stderr (for a failure).
@@ -137,17 +184,10 @@ slurm_local_stop() {
   # Only this cluster's jobs: SLURM_CONF must be its configuration (never
   # the machine's own cluster), and its slurmctld must be running.
   if [ ${#SLURM_LOCAL_PIDS[@]} -ge 2 ] && [ "${SLURM_CONF:-}" = "$SLURM_LOCAL/etc/slurm.conf" ] \
-     && scontrol ping >/dev/null 2>&1; then
+     && slurm_local_ctld_up 2>/dev/null; then
     scancel --user="$(id -un)" 2>/dev/null
     slurm_local_wait 15 test -z "$(squeue -h 2>/dev/null)"
   fi
-  local i p
-  for ((i = ${#SLURM_LOCAL_PIDS[@]} - 1; i >= 0; i--)); do  # slurmd, slurmctld, munged
-    p=${SLURM_LOCAL_PIDS[i]}
-    kill -TERM "$p" 2>/dev/null || continue
-    slurm_local_wait 10 slurm_local_gone "$p" || kill -KILL "$p" 2>/dev/null
-    wait "$p" 2>/dev/null
-  done
-  SLURM_LOCAL_PIDS=()
+  slurm_local_kill 0
   rm -rf "$SLURM_LOCAL"; SLURM_LOCAL=""
 }
