@@ -15,7 +15,7 @@
 # on two free TCP ports of 127.0.0.1. No cgroups (proctrack/linuxproc,
 # task/none) and no accounting database (squeue --states=all and scontrol
 # show job tell the jobs' states and exit codes; they are kept 10 minutes).
-# The callers trap EXIT INT TERM to slurm_local_stop.
+# The callers trap EXIT INT TERM to slurm_local_stop. Safe under set -eu.
 
 SLURM_LOCAL=""
 SLURM_LOCAL_PIDS=()
@@ -113,7 +113,7 @@ slurm_local_start() {
   # ends at once, and both start again on two other ports.
   local attempt rc
   for attempt in 1 2 3; do
-    slurm_local_daemons "$node"; rc=$?
+    rc=0; slurm_local_daemons "$node" || rc=$?
     [ $rc -eq 0 ] && return 0
     [ $rc -eq 2 ] && [ $attempt -lt 3 ] || break
     slurm_local_log "a daemon ended at its start (attempt $attempt): again on other ports"
@@ -161,7 +161,7 @@ slurm_local_kill() {
     if kill -TERM "$p" 2>/dev/null; then
       slurm_local_wait 10 slurm_local_gone "$p" || kill -KILL "$p" 2>/dev/null
     fi
-    wait "$p" 2>/dev/null
+    wait "$p" 2>/dev/null || true
   done
   SLURM_LOCAL_PIDS=("${SLURM_LOCAL_PIDS[@]:0:$1}")
 }
@@ -185,8 +185,8 @@ slurm_local_stop() {
   # the machine's own cluster), and its slurmctld must be running.
   if [ ${#SLURM_LOCAL_PIDS[@]} -ge 2 ] && [ "${SLURM_CONF:-}" = "$SLURM_LOCAL/etc/slurm.conf" ] \
      && slurm_local_ctld_up 2>/dev/null; then
-    scancel --user="$(id -un)" 2>/dev/null
-    slurm_local_wait 15 test -z "$(squeue -h 2>/dev/null)"
+    scancel --user="$(id -un)" 2>/dev/null || true
+    slurm_local_wait 15 test -z "$(squeue -h 2>/dev/null)" || true
   fi
   slurm_local_kill 0
   rm -rf "$SLURM_LOCAL"; SLURM_LOCAL=""
