@@ -8,8 +8,10 @@
 # task and the merge complete, and the merged reports are the unsharded ones
 # byte for byte (tests/same_tree.py). A task that fails leaves the merge
 # cancelled and no report; that task rerun alone (sbatch --array=I) and the
-# merge by hand give the unsharded bytes again.
+# merge by hand give the unsharded bytes again. A bad SHARDS, and the
+# script outside an array, exit 2 with one line.
 set -u
+unset TFSIM OUT SHARDS  # the script's settings: only those the test gives
 tfgen=$(realpath "$1"); tfsim=$(realpath "$2"); src=$(realpath "$3")
 py=/usr/bin/python3
 wait_max=${TFGEN_SLURM_TIMEOUT:-300}  # s for the jobs of one step; then the logs and FAIL
