@@ -5,9 +5,10 @@
 #                             and NumPy, for the Python package (import tfgen)
 #   scripts/setup.sh --tests  also what the tests and benchmarks use: Catch2,
 #                             Google Benchmark, the SymPy/cvxopt/SciPy peers,
-#                             Octave (the MEX tests), GNU parallel, the
-#                             libFuzzer runtime and LLVM tools, pytest (the
-#                             Python package's tests)
+#                             Octave (the MEX tests), GNU parallel, Slurm
+#                             and munge (a one-node cluster for the job
+#                             array), the libFuzzer runtime and LLVM tools,
+#                             pytest (the Python package's tests)
 set -euo pipefail
 tests=0
 for a in "$@"; do
@@ -24,7 +25,7 @@ main=(build-essential cmake pkg-config clang
       libboost-dev libsdp-dev gnuplot-nox python3-numpy)
 test=(catch2 libbenchmark-dev libclang-rt-14-dev llvm time
       python3-sympy python3-cvxopt python3-scipy
-      octave liboctave-dev parallel python3-pytest)
+      octave liboctave-dev parallel slurm-wlm munge python3-pytest)
 pkgs=("${main[@]}")
 if [ "$tests" = 1 ]; then pkgs+=("${test[@]}"); fi
 $SUDO apt-get update -qq
