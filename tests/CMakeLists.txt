@@ -249,8 +249,10 @@ add_test(NAME roa_unit COMMAND roa_tests)
 # time limit, the coefficient rule, scratch directories removed on signals.
 add_test(NAME convex_solver COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_solver.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
 # The LMI designs (min-gain, regions, H2, H-infinity, robust, input bound),
-# each checked against numpy/SciPy (docs/convex.md "LMI designs").
-add_test(NAME lmi_designs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lmi_designs.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
+# each checked against numpy/SciPy (docs/convex.md "LMI designs"), and tfsim
+# state of them: |u| against --umax, the family over the vertices.
+add_test(NAME lmi_designs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lmi_designs.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(lmi_designs PROPERTIES TIMEOUT 600)
 # Output variants of the convex controllers: --lang c, --scalar float, strict
 # compiles, C = C++ bit for bit, float against double, the option rules.
 add_test(NAME convex_variants COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_variants.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})

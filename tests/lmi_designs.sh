@@ -5,12 +5,15 @@
 # (disk and sector where the half-plane alone leaves poles outside), H2
 # against the LQR optimum (SciPy's Riccati solver), H-infinity against the
 # closed loop's norm and the smallest achievable gamma (bisection on the
-# full-information Riccati equation), robust over a box, an input bound.
+# full-information Riccati equation), robust over a box, an input bound; and
+# tfsim state of these controllers: |u| of the runs from x0 against --umax,
+# the family of a --robust design over the box's vertices.
 set -u
-tfgen=$1; src=$2
+tfgen=$1; tfsim=$2; src=$3
 py=/usr/bin/python3
 ex=$src/examples/convex
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+export TFGEN_CACHE_DIR=${TFGEN_CACHE_DIR:-$tmp/cache}  # the suite's shared cache under CTest
 fails=0
 ok() { echo "ok: $*"; }
 bad() { echo "FAIL: $*"; fails=$((fails+1)); }
@@ -25,6 +28,7 @@ if run mg "$ex/pendulum.json" --objective min-gain --decay 1; then
   $py - "$tmp/mg/pendulum.json" <<'PY' && ok "min-gain --decay 1: poles < -1 (numpy), ||K|| < 464" || bad "min-gain pendulum"
 import json, sys, numpy as np
 from fractions import Fraction as Fr
+from scipy.signal import place_poles
 m = json.load(open(sys.argv[1]))
 K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
 # A, B of Example 6.1 (the Jacobians of the file at 0), independently of tfgen
@@ -33,7 +37,8 @@ A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/
 B = np.array([[0], [1/30/d], [0], [-1/20/d]])
 ev = np.linalg.eigvals(A + B @ K)
 nk = np.linalg.norm(K, 2)
-print("||K|| =", nk, "poles", ev)
+pp = np.linalg.norm(place_poles(A, B, [-1.1, -1.2, -1.3, -1.4]).gain_matrix, 2)
+print("||K|| =", nk, "poles", ev, "(thesis 464; pole placement at -1.1..-1.4 (SciPy):", pp, ")")
 assert max(ev.real) < -1, ev
 assert nk < 464, nk
 assert m["design"]["objective"] == "min-gain" and m["certificate"]["certified"] == "exact"
@@ -62,6 +67,25 @@ hp, reg = poles(sys.argv[1]), poles(sys.argv[2])
 print("half-plane:", hp, "region:", reg)
 assert all(s.real < -1 for s in hp) and not all(inside(s) for s in hp), hp
 assert all(inside(s) for s in reg), reg
+PY
+fi
+
+# the issue's command: |s| < 20 and the 45-degree sector beside Re s < -1
+REG2="halfplane:1,disk:0:20,sector:45"
+if run reg2 "$ex/pendulum.json" --region "$REG2" --objective min-gain; then
+  $py - "$tmp/hp/pendulum.json" "$tmp/reg2/pendulum.json" <<'PY' && ok "regions: $REG2 puts every pole inside, $HP alone does not (numpy)" || bad "regions $REG2"
+import json, sys, numpy as np
+from fractions import Fraction as Fr
+d = 7/100 - 1/400
+A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
+B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+def poles(f):
+    K = np.array([[float(Fr(v)) for v in row] for row in json.load(open(f))["controller"]["K_exact"]])
+    return np.linalg.eigvals(A + B @ K)
+def inside(s): return s.real < -1 and abs(s) < 20 and abs(s.imag) < -s.real
+hp, reg = poles(sys.argv[1]), poles(sys.argv[2])
+print("half-plane:", hp, "region:", reg)
+assert not all(inside(s) for s in hp) and all(inside(s) for s in reg), (hp, reg)
 PY
 fi
 
@@ -97,9 +121,20 @@ Bw = np.eye(3); C = np.vstack([np.eye(3), np.zeros((1, 3))]); D = np.array([[0],
 K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
 Acl = A + B @ K; Cz = C + D @ K
 assert max(np.linalg.eigvals(Acl).real) < 0
-w = np.concatenate([[0], np.logspace(-4, 4, 20000)])
-norm = max(np.linalg.svd(Cz @ np.linalg.solve(1j * x * np.eye(3) - Acl, Bw), compute_uv=False)[0] for x in w)
 gamma = m["design"]["bound"]
+# ||T_zw||_inf < g iff the Hamiltonian of the closed loop (D_zw = 0) has no eigenvalue on the imaginary axis
+def below(g):
+    H = np.block([[Acl, Bw @ Bw.T / g**2], [-Cz.T @ Cz, -Acl.T]])
+    return bool(min(abs(np.linalg.eigvals(H).real)) > 1e-9 * max(1, abs(np.linalg.eigvals(H)).max()))
+w = np.concatenate([[0], np.logspace(-4, 4, 20000)])
+sweep = max(np.linalg.svd(Cz @ np.linalg.solve(1j * x * np.eye(3) - Acl, Bw), compute_uv=False)[0] for x in w)
+lo, hi = sweep, 2 * sweep + 1
+while not below(hi): hi *= 2
+for _ in range(100):
+    mid = (lo + hi) / 2
+    lo, hi = (lo, mid) if below(mid) else (mid, hi)
+norm = hi  # the closed loop's norm, from above; the sweep bounds it from below
+assert sweep <= norm * (1 + 1e-9) and below(gamma * (1 + 1e-12)), (sweep, norm, gamma)
 # full information: gamma achievable iff A'X + XA + C'C - X(B (D'D)^-1 B' - Bw Bw'/g^2) X = 0 has a stabilising X >= 0
 def achievable(g):
     R = B @ np.linalg.inv(D.T @ D) @ B.T - Bw @ Bw.T / g**2
@@ -112,7 +147,7 @@ lo, hi = 1e-6, 1e6
 for _ in range(200):
     mid = np.sqrt(lo * hi)
     lo, hi = (lo, mid) if achievable(mid) else (mid, hi)
-print("gamma", gamma, "closed-loop norm", norm, "tfgen's", m["design"]["hinf"], "optimum", hi)
+print("gamma", gamma, "closed-loop norm (Hamiltonian bisection)", norm, "sweep", sweep, "tfgen's", m["design"]["hinf"], "optimum", hi)
 assert norm <= gamma and m["design"]["hinf"] <= gamma
 assert abs(m["design"]["hinf"] - norm) <= 1e-4 * norm
 assert gamma <= 1.01 * hi
@@ -120,7 +155,7 @@ PY
 fi
 
 # --- robust: the centre design fails at a vertex of the box, the robust one holds at every vertex and on a grid ---
-if run centre "$ex/pendulum_box.json" && run robust "$ex/pendulum_box.json" --robust; then
+if run centre "$ex/pendulum_box.json" --decay 0.5 && run robust "$ex/pendulum_box.json" --robust --decay 0.5; then
   grep -q "^vertex .*fails$" "$tmp/centre.txt" || bad "robust: the centre design holds at every vertex (the test shows nothing)"
   grep -q "^vertex .*fails$" "$tmp/robust.txt" && bad "robust: a vertex fails: $(grep fails "$tmp/robust.txt")"
   $py - "$tmp/centre/pendulum_box.json" "$tmp/robust/pendulum_box.json" <<'PY' && ok "robust: the centre design leaves the box's decay 0.5, the robust one holds on a 9x9 grid (numpy)" || bad "robust"
@@ -140,6 +175,29 @@ m = json.load(open(sys.argv[2]))["design"]
 assert m["robust"] and m["affine_in_p"] and m["grid"]["outside"] == 0 and all(v["holds"] for v in m["vertices"])
 PY
 fi
+
+# tfsim state of the robust design: one run per vertex of the box (the default for a --robust
+# controller), every one converging on the nonlinear plant, the family in one figure; the centre
+# design at the same vertices: a run that does not converge
+X0B=0.05,0,0.05,0
+if "$tfsim" state "$ex/pendulum_box.json" --controller "$tmp/robust/pendulum_box.hpp" --x0 $X0B --t-end 15 \
+     --out "$tmp/rs" >"$tmp/rs.txt" 2>&1 &&
+   "$tfsim" state "$ex/pendulum_box.json" --controller "$tmp/centre/pendulum_box.hpp" --x0 $X0B --t-end 15 \
+     --param a=0.5,1.5 --param b=0.6,1.4 --no-plots --out "$tmp/cs" >"$tmp/cs.txt" 2>&1; then
+  $py - "$tmp/rs/summary.json" "$tmp/cs/summary.json" "$tmp/rs" <<'PY' && ok "tfsim state --robust controller: the 4 vertices of the box, all converge (the centre design's do not), family.png" || bad "tfsim state robust family"
+import json, sys, os
+r, c = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+ps = sorted((x["p"]["a"], x["p"]["b"]) for x in r["runs"])
+print("robust runs:", [(x["p"], x["outcome"]) for x in r["runs"]], "centre design:", [(x["p"], x["outcome"]) for x in c["runs"]])
+assert ps == [(0.5, 0.6), (0.5, 1.4), (1.5, 0.6), (1.5, 1.4)], ps
+assert r["design"]["robust"] and r["design"]["at_vertices"] and r["design"]["converged"] == 4
+assert all(x["converged"] for x in r["runs"]) and not all(x["converged"] for x in c["runs"])
+assert "design" not in c  # a centre design: no robust section
+rep = open(os.path.join(sys.argv[3], "report.md")).read()
+assert "4 runs at the vertices of the parameter box, 4 converged" in rep, rep
+if not "no figures" in rep: assert os.path.getsize(os.path.join(sys.argv[3], "family.png")) > 0 and "family.png" in rep
+PY
+else bad "tfsim state robust: $(tail -3 "$tmp/rs.txt" "$tmp/cs.txt")"; fi
 
 # not affine in p (a^2 on the gravity term): the vertices are a heuristic, the grid is the check
 $py - "$ex/pendulum_box.json" "$tmp/sq.json" <<'PY'
@@ -182,6 +240,46 @@ print("max |u| from x0: bounded design", ub, "(ellipsoid bound", m["design"]["u_
 assert ub <= 3 and free > 3 and m["design"]["u_peak"] <= 3 * (1 + 1e-6) and m["design"]["x0_level"] <= 1 + 1e-6
 PY
 fi
+
+# the same bound through tfsim state (x0: the design's): the simulated |u| of the linearised loop, where the
+# ellipsoid bound is a guarantee, and of the nonlinear pendulum, both under 3; the unbounded design's over 3
+ts() { local name=$1; shift; "$tfsim" state "$ex/pendulum.json" "$@" --t-end 40 --out "$tmp/$name" >"$tmp/$name.txt" 2>&1 ||
+       bad "tfsim state $name: $(tail -3 "$tmp/$name.txt")"; }
+ts ubl --controller "$tmp/ub/pendulum.hpp" --linearised; ts ubn --controller "$tmp/ub/pendulum.hpp"
+ts free --controller "$tmp/def/pendulum.hpp" --linearised --x0 $X0 --no-plots
+$py - "$tmp" "$X0" <<'PY' && ok "umax 3 in tfsim state: max |u| from x0 (trajectory.csv) < 3 linearised and nonlinear, reported against umax; unbounded design > 3" || bad "umax in tfsim state"
+import json, sys, os, csv
+t, x0 = sys.argv[1], [float(v) for v in sys.argv[2].split(",")]
+def peak(name):
+    rows = list(csv.DictReader(open(os.path.join(t, name, "run_01", "trajectory.csv"))))
+    return max(abs(float(r["u"])) for r in rows)
+for name in ("ubl", "ubn"):
+    s = json.load(open(os.path.join(t, name, "summary.json")))
+    u = peak(name)
+    print(name, "max |u|", u, "summary", s["design"])
+    assert len(s["runs"]) == 1 and list(s["runs"][0]["x0"].values()) == x0  # the design's x0
+    # max_abs_u: over the integrator's samples, the CSV's rows among them
+    assert u < 3 and u <= s["design"]["max_abs_u"] * (1 + 1e-12) and s["design"]["max_abs_u"] - u <= 1e-4 * u
+    assert s["design"]["umax"] == 3 and s["design"]["within_umax"] and s["design"]["max_abs_u"] < 3
+    assert "against umax = 3 of the design: within" in open(os.path.join(t, name, "report.md")).read()
+    assert "umax: max |u| over the runs" in open(os.path.join(t, name + ".txt")).read()
+gp = open(os.path.join(t, "ubn", "figures.gp")).read()
+assert "3 with lines dt 2 lw 2 lc rgb '#d00000' title 'umax = 3'" in gp, gp
+free = json.load(open(os.path.join(t, "free", "summary.json")))
+print("unbounded design: max |u|", peak("free"))
+assert peak("free") > 3 and "design" not in free
+PY
+
+# the issue's command: --umax 50 (min-gain at the file's decay) and its runs in tfsim state
+if run u50 "$ex/pendulum.json" --umax 50 --x0 $X0 && grep -q "^input bound: max |u| on {x'Px <= 1} = .* (must be <= 50)" "$tmp/u50.txt"; then
+  ts u50s --controller "$tmp/u50/pendulum.hpp" --no-plots
+  $py - "$tmp/u50s/summary.json" <<'PY' && ok "umax 50: the ellipsoid bound holds, the simulated |u| from x0 stays under 50" || bad "umax 50"
+import json, sys
+s = json.load(open(sys.argv[1]))
+print("max |u|", s["design"]["max_abs_u"], "run", s["runs"][0])
+assert s["design"]["umax"] == 50 and s["design"]["max_abs_u"] < 50 and s["design"]["within_umax"]
+PY
+else bad "umax 50: $(tail -3 "$tmp/u50.txt")"; fi
 
 # --- bad input: one line naming the option, nothing written ---
 for args in "--objective fastest" "--region disk:1" "--region sector:95" "--umax 5" "--umax 5 --x0 1,2" "--robust" \

@@ -99,7 +99,17 @@ std::vector<std::tuple<int, double, double>> ranges(const std::string& text, con
   return out;
 }
 
-std::vector<std::vector<double>> initial_states(const Args& a, const convex::Problem& pr) {
+// The controller's LMI design (its manifest's "design" object, tfgen lmi):
+// the input bound and whether it was designed over the box's vertices.
+state::LmiDesign lmi_design(const json& man) {
+  state::LmiDesign d;
+  const json design = man.is_object() ? man.value("design", json::object()) : json::object();
+  d.umax = design.value("umax", 0.0);
+  d.robust = design.value("robust", false);
+  return d;
+}
+
+std::vector<std::vector<double>> initial_states(const Args& a, const convex::Problem& pr, const json& man) {
   std::vector<std::vector<double>> x0;
   for (const std::string& group : a.x0)
     for (const std::string& one : split(group, ';')) {
@@ -109,16 +119,28 @@ std::vector<std::vector<double>> initial_states(const Args& a, const convex::Pro
         throw BadInput(fmt::format("--x0 '{}': {} values for {} states ({})", one, x.size(), pr.n(), fmt::join(pr.states, ", ")));
       x0.push_back(x);
     }
-  if (!a.x0.empty() || !pr.raw.contains("simulate")) return x0;
-  for (const auto& x : pr.raw.at("simulate").value("x0", json::array())) x0.push_back(x.get<std::vector<double>>());
+  if (!a.x0.empty()) return x0;
+  if (pr.raw.contains("simulate")) {
+    for (const auto& x : pr.raw.at("simulate").value("x0", json::array())) x0.push_back(x.get<std::vector<double>>());
+    return x0;
+  }
+  // else the x0 of an input-bounded LMI design (tfgen lmi --umax U --x0 X)
+  const json design = man.is_object() ? man.value("design", json::object()) : json::object();
+  if (design.contains("x0") && design["x0"].size() == pr.n()) x0.push_back(design["x0"].get<std::vector<double>>());
   return x0;
 }
 
-// One list of values per parameter (--param, else the box's lower end, centre and upper end);
+// One list of values per parameter (--param, else the box's lower end, centre and upper end;
+// for a --robust LMI design without --param its ends: the vertices of the box);
 // the runs take every combination. Values outside the box are run, with a warning.
 std::vector<std::vector<double>> parameter_values(const Args& a, const convex::Problem& pr, Study& st) {
   std::vector<std::vector<double>> lists(pr.q());
-  for (std::size_t k = 0; k < pr.q(); ++k) {
+  st.design.at_vertices = st.design.robust && a.param.empty() && pr.q() > 0 && !a.linearised;
+  if (st.design.robust && a.linearised)
+    st.warnings.push_back("--linearised: A, B at the centre of the box; the robust design's vertices are not simulated");
+  for (std::size_t k = 0; k < pr.q() && st.design.at_vertices; ++k)
+    lists[k] = {cln::double_approx(pr.parameters[k].lo), cln::double_approx(pr.parameters[k].hi)};
+  for (std::size_t k = 0; k < pr.q() && !st.design.at_vertices; ++k) {
     const double lo = cln::double_approx(pr.parameters[k].lo), hi = cln::double_approx(pr.parameters[k].hi);
     lists[k] = {lo, (lo + hi) / 2, hi};
   }
@@ -177,12 +199,8 @@ nlohmann::ordered_json settings_json(const Args& a, const RunSettings& rs, int t
 }
 
 // The plant generated from the problem file and the controller, both compiled through the cache.
-state::System load_system(const Args& a, const convex::Problem& pr, const fs::path& out, std::string& controller) {
-  json man;
-  if (!a.controller.empty()) {
-    man = read_manifest(a.controller);
-    check_header_manifest(a.controller, man, "--controller");
-  }
+state::System load_system(const Args& a, const convex::Problem& pr, const json& man, const fs::path& out,
+                          std::string& controller) {
   convex::PlantCode pc;
   try {
     pc = convex::plant_code(pr, man);
@@ -389,7 +407,13 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
   Study st;
   st.command = command, st.problem_file = a.problem;
   if (!a.roa.empty()) st.roa = read_roa(a.roa, pr);
-  const auto x0s = initial_states(a, pr);
+  json man;  // the controller's manifest, checked against its header
+  if (!a.controller.empty()) {
+    man = read_manifest(a.controller);
+    check_header_manifest(a.controller, man, "--controller");
+  }
+  st.design = lmi_design(man);
+  const auto x0s = initial_states(a, pr, man);
   const auto ps = parameter_values(a, pr, st);
   if (x0s.empty() && a.portrait.empty() && a.basin.empty())
     throw BadInput("give --x0, --portrait or --basin (the problem file has no simulate.x0)");
@@ -414,7 +438,7 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
 
   check_output_dir(out, "--out");
   std::string controller;  // load_system writes OUT/plant, once the controller is known to fit
-  state::System sys = load_system(a, pr, out, controller);
+  state::System sys = load_system(a, pr, man, out, controller);
   st.system = &sys, st.controller = controller;
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   st.settings = settings_json(a, rs, threads);
@@ -447,6 +471,11 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
       else
         std::printf("%s: %s, final |x| = %.3g, max |u| = %.3g\n", r.id.c_str(), state::outcome_name(r.stats.outcome),
                     r.stats.final_norm, r.stats.max_u);
+    if (st.design.umax > 0 && !st.runs.empty())
+      std::printf("umax: max |u| over the runs = %.4g against the design's umax %.4g: %s\n", state::max_u_over_runs(st),
+                  st.design.umax, state::max_u_over_runs(st) <= st.design.umax ? "within" : "exceeded");
+    if (st.design.at_vertices)
+      std::printf("robust: %zu runs at the vertices of the box (family.png)\n", st.runs.size());
     for (const auto& b : st.basins)
       std::printf("basin: %lld of %zu converged, %lld diverged, %lld slow\n", b.result.converged,
                   b.result.samples.size(), b.result.diverged, b.result.slow);

@@ -9,6 +9,7 @@ add_library(tfgen_state STATIC
   basin.cpp      # the seeded Monte Carlo over initial states
   roa.cpp        # a certified set {V < gamma}: inside, the counts, the curve
   roa_study.cpp  # its part of summary.json, report.md and the figures
+  design.cpp     # an LMI design: |u| against --umax, the family over the vertices
   study.cpp      # summary.json
   report.cpp     # report.md
   figures.cpp)   # figures.gp and its PNGs

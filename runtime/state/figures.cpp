@@ -27,8 +27,10 @@ std::string label(const System& sys, const std::vector<double>& p, const std::ve
   return s + ")" + (p.empty() ? "" : ", " + param_label(sys, p));
 }
 
-// Time responses of one run (Figures 6.2, 6.6): the states, the inputs, the certificate.
-std::string response(const System& sys, const TrajectoryRun& r, std::vector<std::string>& figs) {
+// Time responses of one run (Figures 6.2, 6.6): the states, the inputs (with
+// the design's input bound ±umax), the certificate.
+std::string response(const Study& st, const TrajectoryRun& r, std::vector<std::string>& figs) {
+  const System& sys = *st.system;
   const int n = sys.n(), m = sys.m(), c = static_cast<int>(sys.certificate().size());
   const int rows = 1 + (m > 0) + (c > 0);
   const std::string csv = r.id + "/trajectory.csv", png = r.id + "/response.png";
@@ -36,7 +38,10 @@ std::string response(const System& sys, const TrajectoryRun& r, std::vector<std:
   std::string s = fmt::format("set output '{}'\nset multiplot layout {},1 title '{}: {}'\n", png, rows,
                               sys.problem().name, label(sys, r.p, r.x0));
   s += fmt::format("set ylabel 'states'\nplot for [k=2:{}] '{}' using 1:k with lines\n", n + 1, csv);
-  if (m > 0) s += fmt::format("set ylabel 'inputs'\nplot for [k={}:{}] '{}' using 1:k with lines\n", n + 2, n + m + 1, csv);
+  if (m > 0) s += fmt::format("set ylabel 'inputs'\nplot for [k={}:{}] '{}' using 1:k with lines{}\n", n + 2, n + m + 1, csv,
+                              st.design.umax > 0 ? fmt::format(", {0} with lines dt 2 lw 2 lc rgb '#d00000' title 'umax = "
+                                                               "{0}', -{0} with lines dt 2 lw 2 lc rgb '#d00000' notitle",
+                                                               st.design.umax) : "");
   if (c > 0) s += fmt::format("set ylabel 'certificate'\nplot for [k={}:{}] '{}' using 1:k with lines\n", n + m + 2, n + m + c + 1, csv);
   return s + "unset multiplot\nset ylabel\n";
 }
@@ -136,10 +141,11 @@ std::vector<std::string> figures(const Study& st, const std::string& dir, std::s
                   "set datafile separator ','\nset terminal pngcairo size 900,700 noenhanced\n"
                   "set key autotitle columnhead\nset grid\n" +
                   gnuplot_linetypes() + "\n";
-  for (const auto& r : st.runs) s += response(*st.system, r, figs);
+  for (const auto& r : st.runs) s += response(st, r, figs);
   s += "set xlabel\n";
   if (st.system->n() >= 2) {
     if (!st.runs.empty()) s += phase(st, figs);
+    s += design_figure(st, figs);
     for (std::size_t k = 0; k < st.portraits.size(); ++k) s += portrait(st, k, figs);
   }
   for (std::size_t k = 0; k < st.basins.size(); ++k) s += basin(st, k, figs);

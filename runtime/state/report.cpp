@@ -103,6 +103,7 @@ std::string report_markdown(const Study& st, const std::vector<std::string>& fig
                     : c.size() == 2 ? "V = x'Px of the LMI and dV/dt on this plant (max over |x| >= tol)"
                                     : "no certificate");
   if (!st.runs.empty()) md += runs_section(st, figs);
+  if (has_design(st)) md += design_report(st, figs);
   if (!st.portraits.empty()) md += portraits_section(st, figs);
   if (!st.basins.empty()) md += basins_section(st, figs);
   if (st.roa) md += roa_report(st);

@@ -109,6 +109,7 @@ ordered_json summary(const Study& st) {
     j["basins"] = bs;
   }
   if (st.roa) j["roa"] = roa_summary(st);
+  if (has_design(st)) j["design"] = design_summary(st);
   j["warnings"] = st.warnings;
   return j;
 }

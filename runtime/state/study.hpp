@@ -38,6 +38,14 @@ struct BasinRun {  // one parameter value
   RoaCount roa;  // with Study::roa: the samples inside the certified set
 };
 
+// The LMI design of the controller (the "design" object of its manifest,
+// tfgen lmi): the input bound --umax and the vertices of a --robust box.
+struct LmiDesign {
+  double umax = 0;      // 0: no input bound
+  bool robust = false;  // the runs are the box's vertices (unless --param)
+  bool at_vertices = false;  // they are
+};
+
 struct Study {
   System* system = nullptr;
   std::string command, controller, problem_file;
@@ -51,6 +59,7 @@ struct Study {
   std::vector<PortraitRun> portraits;
   std::vector<BasinRun> basins;
   std::optional<RoaSet> roa;  // --roa: the certified set {V < gamma}
+  LmiDesign design;
   std::vector<std::string> warnings;
 };
 
@@ -63,6 +72,15 @@ std::string roa_basin_curve(const Study& s, std::size_t k);
 // The "roa" object of summary.json and the section of report.md (roa_study.cpp).
 nlohmann::ordered_json roa_summary(const Study& s);
 std::string roa_report(const Study& s);
+
+// With --umax or --robust (design.cpp): the "design" object of summary.json,
+// its section of report.md (max |u| against umax; the family over the
+// vertices) and the family's figure (every run's states and u against t).
+bool has_design(const Study& s);
+double max_u_over_runs(const Study& s);
+nlohmann::ordered_json design_summary(const Study& s);
+std::string design_report(const Study& s, const std::vector<std::string>& figures);
+std::string design_figure(const Study& s, std::vector<std::string>& figures);
 
 // summary.json
 nlohmann::ordered_json summary(const Study& s);
