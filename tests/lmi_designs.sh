@@ -112,7 +112,7 @@ fi
 
 # --- H-infinity: gamma bounds the closed loop's norm, within 1 % of the smallest achievable ---
 if run hinf "$ex/h2_plant.json" --objective hinf; then
-  $py - "$tmp/hinf/h2_plant.json" <<'PY' && ok "hinf: gamma >= ||T_zw||_inf (frequency sweep), within 1 % of the optimum (Riccati bisection)" || bad "hinf"
+  $py - "$tmp/hinf/h2_plant.json" <<'PY' && ok "hinf: gamma >= ||T_zw||_inf (Hamiltonian bisection in the test), within 1 % of the optimum (Riccati bisection)" || bad "hinf"
 import json, sys, numpy as np
 from fractions import Fraction as Fr
 m = json.load(open(sys.argv[1]))
@@ -151,6 +151,43 @@ print("gamma", gamma, "closed-loop norm (Hamiltonian bisection)", norm, "sweep",
 assert norm <= gamma and m["design"]["hinf"] <= gamma
 assert abs(m["design"]["hinf"] - norm) <= 1e-4 * norm
 assert gamma <= 1.01 * hi
+PY
+fi
+
+# --- the pendulum with a performance channel (B_w = I, z = (x, u)): H2 = the LQR optimum (SciPy), and both
+# designs below the thesis's K's norms (computed here: H2 by the Gramian, H-infinity by Hamiltonian bisection) ---
+if run ph2 "$ex/pendulum_perf.json" --objective h2 && run phinf "$ex/pendulum_perf.json" --objective hinf; then
+  $py - "$tmp/ph2/pendulum_perf.json" "$tmp/phinf/pendulum_perf.json" <<'PY' && ok "pendulum_perf: h2 = LQR (SciPy) to 1e-4, h2 and hinf below the thesis's K's" || bad "pendulum_perf h2/hinf"
+import json, sys, numpy as np
+from fractions import Fraction as Fr
+from scipy.linalg import solve_continuous_are, solve_continuous_lyapunov
+d = 7/100 - 1/400
+A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
+B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+Bw = np.eye(4); C = np.vstack([np.eye(4), np.zeros((1, 4))]); D = np.array([[0], [0], [0], [0], [1.0]])
+def K(f): return np.array([[float(Fr(v)) for v in row] for row in json.load(open(f))["controller"]["K_exact"]])
+def h2(k):
+    Acl, Cz = A + B @ k, C + D @ k
+    return np.sqrt(np.trace(Cz @ solve_continuous_lyapunov(Acl, -Bw @ Bw.T) @ Cz.T))
+def hinf(k):
+    Acl, Cz = A + B @ k, C + D @ k
+    def below(g):
+        e = np.linalg.eigvals(np.block([[Acl, Bw @ Bw.T / g**2], [-Cz.T @ Cz, -Acl.T]]))
+        return min(abs(e.real)) > 1e-9 * max(1, abs(e).max())
+    lo, hi = 0.0, 1.0
+    while not below(hi): hi *= 2
+    for _ in range(100):
+        mid = (lo + hi) / 2
+        lo, hi = (lo, mid) if below(mid) else (mid, hi)
+    return hi
+X = solve_continuous_are(A, B, C.T @ C, D.T @ D)
+lqr = np.sqrt(np.trace(Bw.T @ X @ Bw))
+thesis = np.array([[54.33, 67.77, 445.83, 96.79]])
+k2, ki = K(sys.argv[1]), K(sys.argv[2])
+print("h2: design", h2(k2), "LQR", lqr, "thesis K", h2(thesis), "| hinf: design", hinf(ki), "gamma",
+      json.load(open(sys.argv[2]))["design"]["bound"], "thesis K", hinf(thesis))
+assert abs(h2(k2) - lqr) <= 1e-4 * lqr and h2(k2) < h2(thesis)
+assert hinf(ki) <= json.load(open(sys.argv[2]))["design"]["bound"] and hinf(ki) < hinf(thesis)
 PY
 fi
 
@@ -280,6 +317,27 @@ print("max |u|", s["design"]["max_abs_u"], "run", s["runs"][0])
 assert s["design"]["umax"] == 50 and s["design"]["max_abs_u"] < 50 and s["design"]["within_umax"]
 PY
 else bad "umax 50: $(tail -3 "$tmp/u50.txt")"; fi
+
+# --- what each command prints: K, ||K||, the poles (at every vertex with --robust), the norm and its check ---
+printed() {  # printed NAME PATTERN...: every pattern a line of tfgen's output
+  local name=$1 p; shift
+  for p in "$@"; do grep -q -- "$p" "$tmp/$name.txt" || { bad "$name prints no line '$p'"; return 1; }; done
+}
+common=("^K = " "^eig(A+BK) = " "||K|| = " "exact LDL^T: holds" "^wrote .*\.json$")
+printed mg "${common[@]}" "^objective min-gain: ||L|| <= " &&
+printed reg2 "${common[@]}" "^region disk:0:20$" "^region sector:45$" &&
+printed h2 "${common[@]}" "^objective h2: ||T_zw||_2 <= .* (LMI); .* (Gramian, independent)$" &&
+printed hinf "${common[@]}" "^objective hinf: ||T_zw||_inf < .* (LMI); .* (Hamiltonian bisection, independent)$" &&
+printed robust "${common[@]}" "^vertex a=0.5 b=0.6: eig(A+BK) = .*; holds$" "^vertex a=1.5 b=1.4: eig(A+BK) = .*; holds$" &&
+printed ub "${common[@]}" "^input bound: max |u| on {x'Px <= 1} = .* (must be <= 3)" &&
+[ "$(grep -c '^vertex ' "$tmp/robust.txt")" -eq 4 ] &&
+$py - "$tmp/reg2/pendulum.json" "$tmp/hinf/h2_plant.json" <<'PY' && ok "each prints K, ||K||, poles (per vertex), norms with their checks; the manifest records objective, region, the numbers" || bad "printed or manifest"
+import json, sys
+r, h = json.load(open(sys.argv[1]))["design"], json.load(open(sys.argv[2]))["design"]
+assert r["objective"] == "min-gain" and r["region"] == ["halfplane:1", "disk:0:20", "sector:45"] and r["checks_hold"]
+assert len(r["poles"]) == 4 and r["bound"] > 0
+assert h["objective"] == "hinf" and h["hinf"] <= h["bound"] and h["checks_hold"]
+PY
 
 # --- bad input: one line naming the option, nothing written ---
 for args in "--objective fastest" "--region disk:1" "--region sector:95" "--umax 5" "--umax 5 --x0 1,2" "--robust" \
