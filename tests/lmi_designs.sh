@@ -46,6 +46,23 @@ assert abs(m["norm_K"] - nk) < 1e-6 * nk
 PY
   grep -q "exact LDL^T: holds" "$tmp/mg.txt" || bad "min-gain: no exact certificate"
 fi
+# a faster decay: spec 2.1's gain block leaves the solver at the edge, K Q K' <= kappa I certifies it
+if run mg5 "$ex/pendulum.json" --decay 5 && grep -q "^objective min-gain: ||K|| <= .* (K Q K' <= kappa I with Q >= I" "$tmp/mg5.txt" &&
+   grep -q "exact LDL^T: holds" "$tmp/mg5.txt"; then
+  $py - "$tmp/mg5/pendulum.json" <<'PY' && ok "min-gain --decay 5: K Q K' <= kappa I, exact, poles < -5 and ||K|| <= sqrt(kappa) (numpy)" || bad "min-gain decay 5"
+import json, sys, numpy as np
+from fractions import Fraction as Fr
+m = json.load(open(sys.argv[1]))
+K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
+d = 7/100 - 1/400
+A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
+B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+ev = np.linalg.eigvals(A + B @ K)
+print("||K|| =", np.linalg.norm(K, 2), "bound", m["design"]["bound"], "poles", ev)
+assert max(ev.real) < -5 and np.linalg.norm(K, 2) <= m["design"]["bound"] * (1 + 1e-9)
+assert m["design"]["gain_block"] == "K Q K' <= kappa I" and m["certificate"]["certified"] == "exact"
+PY
+else bad "min-gain --decay 5: $(tail -2 "$tmp/mg5.txt")"; fi
 # the default objective is min-gain with the file's decay
 if run def "$ex/pendulum.json" && grep -q "objective min-gain" "$tmp/def.txt"; then ok "default objective min-gain"; else bad "default objective"; fi
 

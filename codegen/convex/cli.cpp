@@ -122,7 +122,8 @@ DesignOptions design_options(const Problem& pr, const LmiArgs& a, const Rational
 void print_design(const Problem& pr, const DesignOptions& o, const DesignResult& d) {
   std::printf("objective %s: ", objective_name(o.objective));
   if (o.objective == Objective::MinGain)
-    std::printf("||L|| <= %.6g%s\n", d.bound, o.umax > 0 ? "" : " (with Q >= I, the LMI's bound on ||K||)");
+    std::printf(d.gain_kqk ? "||K|| <= %.6g (K Q K' <= kappa I with Q >= I, the LMI's bound on ||K||)\n"
+                : o.umax > 0 ? "||L|| <= %.6g\n" : "||L|| <= %.6g (with Q >= I, the LMI's bound on ||K||)\n", d.bound);
   else if (o.objective == Objective::H2) std::printf("||T_zw||_2 <= %.8g (LMI); %.8g (Gramian, independent)\n", d.bound, d.h2);
   else if (o.objective == Objective::Hinf) std::printf("||T_zw||_inf < %.8g (LMI); %.8g (Hamiltonian bisection, independent)\n", d.bound, d.hinf);
   else std::printf("margin %.3g\n", d.base.margin);
@@ -153,6 +154,7 @@ nlohmann::ordered_json design_json(const Problem& pr, const DesignOptions& o, co
   if (o.umax > 0) j["umax"] = o.umax, j["x0"] = o.x0;
   if (!d) return j;
   if (o.objective != Objective::Feasibility) j["bound"] = d->bound;
+  if (d->gain_kqk) j["gain_block"] = "K Q K' <= kappa I";
   if (o.objective == Objective::H2) j["h2"] = d->h2;
   if (o.objective == Objective::Hinf) j["hinf"] = d->hinf;
   if (o.umax > 0) j["u_peak"] = d->u_peak, j["x0_level"] = d->x0_level;

@@ -57,6 +57,7 @@ struct DesignResult {
   std::vector<VertexCheck> grid;         // a grid of the box (robust, or parameters given)
   bool affine = true;                    // A(p), B(p) affine in p
   double bound = 0;                      // the LMI's bound: sqrt(kappa), sqrt(trace W) or gamma
+  bool gain_kqk = false;                 // min-gain solved with K Q K^T <= kappa I (lmi_objectives.cpp)
   double h2 = 0, hinf = 0;               // independent (Gramian, Hamiltonian bisection)
   double u_peak = 0;                     // max |u_i| on {x'Px <= 1}
   double x0_level = 0;                   // x0' P x0

@@ -116,7 +116,12 @@ void add_input_bound(LmiProgram& pg, const DesignOptions& o) {
                          }, "umax"});
 }
 
-LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m, double qmax) {
+// The gain block of min-gain: spec 2.1's [[kappa I, L], [L^T, I]] (||L||^2 <= kappa), or, when that
+// program fails, [[kappa I, L], [L^T, Q]] (K Q K^T <= kappa I): with Q >= I both give ||K||^2 <= kappa;
+// the second is tighter by up to cond Q, which fast decays need (docs/convex.md "LMI designs").
+enum class GainBlock { L, KQK };
+
+LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m, double qmax, GainBlock gb = GainBlock::L) {
   LmiProgram pg;
   pg.n = n, pg.m = m;
   const bool fz = o.objective == Objective::Feasibility, bounded = o.umax > 0;
@@ -139,11 +144,12 @@ LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m, doubl
       pg.blocks.push_back({[=](const LmiVars& v) { return MatrixXd(cap * I_(v.Q.rows()) - v.Q); }, "Q capped"});
   }
   for (std::size_t k = 0; k < sc.A.size(); ++k) add_regions(pg, sc.A[k], sc.B[k], o, sc.sigma, fz);
-  if (o.objective == Objective::MinGain) {  // [[kappa I, L], [L^T, I]] >= 0: ||L||^2 <= kappa
-    pg.blocks.push_back({[](const LmiVars& v) {
+  if (o.objective == Objective::MinGain) {
+    const bool kqk = gb == GainBlock::KQK;
+    pg.blocks.push_back({[kqk](const LmiVars& v) {
                            const int n = static_cast<int>(v.Q.rows()), m = static_cast<int>(v.L.rows());
                            MatrixXd X(m + n, m + n);
-                           X << v.s(0) * I_(m), v.L, v.L.transpose(), I_(n);
+                           X << v.s(0) * I_(m), v.L, v.L.transpose(), kqk ? v.Q : I_(n);
                            return X;
                          }, "gain"});
     pg.objective = [](const LmiVars& v) { return v.s(0); };
@@ -241,13 +247,20 @@ DesignResult design_lmi(const Problem& pr, const DesignOptions& o) {
   b.decay = o.decay;
   LmiProgram pg;
   std::string caps;
-  for (double qmax : kQmax) {
-    pg = program(sc, o, n, m, qmax);
-    const Sdp s = pg.sdp();
-    b.sizes = size_text(s);
-    b.sdp = solve_sdp(s);
-    caps += fmt::format("{}{:g}", caps.empty() ? "" : ", ", qmax);
-    if (solved(b.sdp.status) || o.objective != Objective::MinGain) break;
+  // min-gain: spec 2.1's gain block at each cap, then K Q K^T <= kappa I (no input bound) at each cap
+  const bool second = o.objective == Objective::MinGain && o.umax == 0;
+  for (const GainBlock gb : {GainBlock::L, GainBlock::KQK}) {
+    if (gb == GainBlock::KQK && (!second || solved(b.sdp.status))) break;
+    if (gb == GainBlock::KQK) caps += "; then with K Q K' <= kappa I for c = ";
+    for (std::size_t k = 0; k < std::size(kQmax); ++k) {
+      pg = program(sc, o, n, m, kQmax[k], gb);
+      const Sdp s = pg.sdp();
+      b.sizes = size_text(s);
+      b.sdp = solve_sdp(s);
+      caps += fmt::format("{}{:g}", k == 0 ? "" : ", ", kQmax[k]);
+      r.gain_kqk = gb == GainBlock::KQK && solved(b.sdp.status);
+      if (solved(b.sdp.status) || o.objective != Objective::MinGain) break;
+    }
   }
   if (o.objective == Objective::MinGain) b.sizes = "Q <= c I for c = " + caps + "; " + b.sizes;
   if (!solved(b.sdp.status))
