@@ -41,15 +41,16 @@ best3() {  # best3 CMD...: the smallest wall time of 3 runs, in s
 echo "| problem | objective | tfgen ‖K‖ | peer ‖K‖ | tfgen (s) | SymPy + cvxopt (s) | ratio |"
 echo "|---|---|---|---|---|---|---|"
 for p in pendulum chain10; do
-  for obj in min-gain h2 hinf; do
+  runs="min-gain:1 h2:0 hinf:0"; [ $p = pendulum ] && runs="min-gain:1 min-gain:5 h2:0 hinf:0"
+  for r in $runs; do
+    obj=${r%%:*} dec=${r##*:}
     args=("$tmp/$p.json" --objective "$obj" --out "$tmp/o_${p}_$obj")
-    [ "$obj" = min-gain ] && args+=(--decay 1)
+    label=$obj; [ "$obj" = min-gain ] && args+=(--decay "$dec") && label="min-gain, decay $dec"
     "$tfgen" lmi "${args[@]}" >"$tmp/t.txt" 2>&1 || true
     kt=$(sed -n 's/.*||K|| = \([0-9.e+-]*\).*/\1/p' "$tmp/t.txt" | head -1)
-    dec=0; [ "$obj" = min-gain ] && dec=1
-    kp=$($py "$here/lmi_peer.py" "$tmp/$p.json" "$obj" $dec | awk '{print $3}')
+    kp=$($py "$here/lmi_peer.py" "$tmp/$p.json" "$obj" "$dec" | awk '{print $3}')
     tt=$(best3 "$tfgen" lmi "${args[@]}")
-    tp=$(best3 $py "$here/lmi_peer.py" "$tmp/$p.json" "$obj" $dec)
-    $py -c "print(f'| $p | $obj | ${kt:-none} | $kp | {$tt:.3f} | {$tp:.3f} | {$tp / $tt:.1f}x |')"
+    tp=$(best3 $py "$here/lmi_peer.py" "$tmp/$p.json" "$obj" "$dec")
+    $py -c "print(f'| $p | $label | ${kt:-none} | $kp | {$tt:.3f} | {$tp:.3f} | {$tp / $tt:.1f}x |')"
   done
 done

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The SDPs of tfgen lmi (docs/convex.md "LMI designs") written in SymPy +
 cvxopt, end to end: read the problem file, linearise f, g at 0 with SymPy,
-build the same blocks (time scaled by sigma, margins 1e-7, min-gain's cap
-Q <= 1e3 I) and solve with cvxopt. Prints "OBJECTIVE SECONDS ||K||".
+build the same blocks (time scaled by sigma, margins 1e-7, min-gain's caps
+Q <= c I and its two gain blocks in tfgen's order, until one solves) and
+solve with cvxopt. Prints "OBJECTIVE SECONDS ||K||".
 Usage: lmi_peer.py FILE OBJECTIVE [DECAY]"""
 import json, sys, time
 t0 = time.perf_counter()
@@ -51,10 +52,10 @@ I = np.eye
 blocks = []  # F(Q, L, s, W) >= 0, affine
 M = lambda Q, L: As @ Q + Bs @ L
 blocks.append(lambda Q, L, s, W: -(M(Q, L) + M(Q, L).T + 2 * lam / sigma * Q) - eps * I(n))
+tries = [None]  # min-gain: tfgen's sequence, (gain block, cap) until one solves
 if objective == "min-gain":
     blocks.append(lambda Q, L, s, W: Q - I(n))
-    blocks.append(lambda Q, L, s, W: 1e3 * I(n) - Q)
-    blocks.append(lambda Q, L, s, W: np.block([[s[0] * I(m), L], [L.T, I(n)]]))
+    tries = [(kqk, cap) for kqk in (False, True) for cap in (1e3, 1e6, 1e9)]
     obj = lambda Q, L, s, W: s[0]
 elif objective == "h2":
     blocks.append(lambda Q, L, s, W: Q - eps * I(n))
@@ -70,16 +71,25 @@ else:  # hinf
         return -X - eps * I(X.shape[0])
     blocks.append(hinf)
     obj = lambda Q, L, s, W: s[0]
-y0 = np.zeros(nv)
-F0 = [b(*unpack(y0)) for b in blocks]
-cvec = np.zeros(nv); Gs = [np.zeros((F.size, nv)) for F in F0]
-for i in range(nv):
-    e = np.zeros(nv); e[i] = 1
-    v = unpack(e)
-    cvec[i] = obj(*v)
-    for k, b in enumerate(blocks):
-        Gs[k][:, i] = -(b(*v) - F0[k]).flatten(order="F")
-sol = solvers.sdp(matrix(cvec), Gs=[matrix(G) for G in Gs], hs=[matrix(F) for F in F0])
+def solve(blocks):
+    y0 = np.zeros(nv)
+    F0 = [b(*unpack(y0)) for b in blocks]
+    cvec = np.zeros(nv); Gs = [np.zeros((F.size, nv)) for F in F0]
+    for i in range(nv):
+        e = np.zeros(nv); e[i] = 1
+        v = unpack(e)
+        cvec[i] = obj(*v)
+        for k, b in enumerate(blocks):
+            Gs[k][:, i] = -(b(*v) - F0[k]).flatten(order="F")
+    return solvers.sdp(matrix(cvec), Gs=[matrix(G) for G in Gs], hs=[matrix(F) for F in F0])
+for t in tries:
+    extra = []
+    if t is not None:  # Q <= cap I; [[kappa I, L], [L', I]] or, second, [[kappa I, L], [L', Q]]
+        kqk, cap = t
+        extra = [lambda Q, L, s, W, cap=cap: cap * I(n) - Q,
+                 lambda Q, L, s, W, kqk=kqk: np.block([[s[0] * I(m), L], [L.T, Q if kqk else I(n)]])]
+    sol = solve(blocks + extra)
+    if sol["status"] == "optimal": break
 if sol["x"] is None:
     print(objective, f"{time.perf_counter() - t0:.3f}", "none", sol["status"]); sys.exit(0)
 Q, L, s, W = unpack(np.array(sol["x"]).flatten())
