@@ -41,7 +41,8 @@ std::string family_plot(const Study& st, int column, bool titled) {
 
 }  // namespace
 
-bool has_design(const Study& st) { return st.design.umax > 0 || st.design.robust; }
+// Only with trajectories (a basin or portrait alone: nothing of the design to report).
+bool has_design(const Study& st) { return !st.runs.empty() && (st.design.umax > 0 || st.design.robust); }
 
 double max_u_over_runs(const Study& st) {
   double m = 0;
