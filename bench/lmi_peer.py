@@ -55,7 +55,8 @@ blocks.append(lambda Q, L, s, W: -(M(Q, L) + M(Q, L).T + 2 * lam / sigma * Q) - 
 tries = [None]  # min-gain: tfgen's sequence, (gain block, cap) until one solves
 if objective == "min-gain":
     blocks.append(lambda Q, L, s, W: Q - I(n))
-    tries = [(kqk, cap) for kqk in (False, True) for cap in (1e3, 1e6, 1e9)]
+    order = (True, False) if lam > 0 else (False, True)  # K Q K' <= kappa I first with a decay
+    tries = [(kqk, cap) for kqk in order for cap in (1e3, 1e6, 1e9)]
     obj = lambda Q, L, s, W: s[0]
 elif objective == "h2":
     blocks.append(lambda Q, L, s, W: Q - eps * I(n))
@@ -84,9 +85,9 @@ def solve(blocks):
     return solvers.sdp(matrix(cvec), Gs=[matrix(G) for G in Gs], hs=[matrix(F) for F in F0])
 for t in tries:
     extra = []
-    if t is not None:  # Q <= cap I; [[kappa I, L], [L', I]] or, second, [[kappa I, L], [L', Q]]
+    if t is not None:  # Q <= cap I and the gain block
         kqk, cap = t
-        extra = [lambda Q, L, s, W, cap=cap: cap * I(n) - Q,
+        extra = [lambda Q, L, s, W, cap=cap: cap * I(n) - Q,  # kqk: [[kappa I, L], [L', Q]], else [[kappa I, L], [L', I]]
                  lambda Q, L, s, W, kqk=kqk: np.block([[s[0] * I(m), L], [L.T, Q if kqk else I(n)]])]
     sol = solve(blocks + extra)
     if sol["status"] == "optimal": break

@@ -46,7 +46,7 @@ assert abs(m["norm_K"] - nk) < 1e-6 * nk
 PY
   grep -q "exact LDL^T: holds" "$tmp/mg.txt" || bad "min-gain: no exact certificate"
 fi
-# a faster decay: spec 2.1's gain block leaves the solver at the edge, K Q K' <= kappa I certifies it
+# a faster decay (spec 2.1's gain block leaves the solver at the edge here): K Q K' <= kappa I certifies it
 if run mg5 "$ex/pendulum.json" --decay 5 && grep -q "^objective min-gain: ||K|| <= .* (K Q K' <= kappa I with Q >= I" "$tmp/mg5.txt" &&
    grep -q "exact LDL^T: holds" "$tmp/mg5.txt"; then
   $py - "$tmp/mg5/pendulum.json" <<'PY' && ok "min-gain --decay 5: K Q K' <= kappa I, exact, poles < -5 and ||K|| <= sqrt(kappa) (numpy)" || bad "min-gain decay 5"
@@ -341,7 +341,8 @@ printed() {  # printed NAME PATTERN...: every pattern a line of tfgen's output
   for p in "$@"; do grep -q -- "$p" "$tmp/$name.txt" || { bad "$name prints no line '$p'"; return 1; }; done
 }
 common=("^K = " "^eig(A+BK) = " "||K|| = " "exact LDL^T: holds" "^wrote .*\.json$")
-printed mg "${common[@]}" "^objective min-gain: ||L|| <= " &&
+printed mg "${common[@]}" "^objective min-gain: ||K|| <= .* (K Q K' <= kappa I with Q >= I" &&
+printed def "${common[@]}" "^objective min-gain: ||L|| <= .* (with Q >= I" &&
 printed reg2 "${common[@]}" "^region disk:0:20$" "^region sector:45$" &&
 printed h2 "${common[@]}" "^objective h2: ||T_zw||_2 <= .* (LMI); .* (Gramian, independent)$" &&
 printed hinf "${common[@]}" "^objective hinf: ||T_zw||_inf < .* (LMI); .* (Hamiltonian bisection, independent)$" &&

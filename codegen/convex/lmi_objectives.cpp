@@ -116,9 +116,9 @@ void add_input_bound(LmiProgram& pg, const DesignOptions& o) {
                          }, "umax"});
 }
 
-// The gain block of min-gain: spec 2.1's [[kappa I, L], [L^T, I]] (||L||^2 <= kappa), or, when that
-// program fails, [[kappa I, L], [L^T, Q]] (K Q K^T <= kappa I): with Q >= I both give ||K||^2 <= kappa;
-// the second is tighter by up to cond Q, which fast decays need (docs/convex.md "LMI designs").
+// The gain block of min-gain: spec 2.1's [[kappa I, L], [L^T, I]] (||L||^2 = ||K Q||^2 <= kappa) or
+// [[kappa I, L], [L^T, Q]] (K Q K^T <= kappa I): with Q >= I both give ||K||^2 <= kappa; the second
+// is tighter by up to cond Q, which a decay needs large (docs/convex.md "LMI designs").
 enum class GainBlock { L, KQK };
 
 LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m, double qmax, GainBlock gb = GainBlock::L) {
@@ -247,11 +247,16 @@ DesignResult design_lmi(const Problem& pr, const DesignOptions& o) {
   b.decay = o.decay;
   LmiProgram pg;
   std::string caps;
-  // min-gain: spec 2.1's gain block at each cap, then K Q K^T <= kappa I (no input bound) at each cap
+  // min-gain (docs/convex.md "LMI designs"): with a decay, K Q K^T <= kappa I at each cap of Q, then spec
+  // 2.1's ||L||^2 <= kappa at each; at decay 0 the other way round (K Q K^T's infimum lies on the axis)
   const bool second = o.objective == Objective::MinGain && o.umax == 0;
-  for (const GainBlock gb : {GainBlock::L, GainBlock::KQK}) {
-    if (gb == GainBlock::KQK && (!second || solved(b.sdp.status))) break;
-    if (gb == GainBlock::KQK) caps += "; then with K Q K' <= kappa I for c = ";
+  const bool kqk_first = second && cln::plusp(certified_decay(o));
+  const GainBlock first = kqk_first ? GainBlock::KQK : GainBlock::L, then = kqk_first ? GainBlock::L : GainBlock::KQK;
+  for (const GainBlock gb : {first, then}) {
+    if (gb == then && (!second || solved(b.sdp.status))) break;
+    if (o.objective == Objective::MinGain)
+      caps += fmt::format("{}{} for c = ", gb == first ? "" : "; then ",
+                          gb == GainBlock::KQK ? "K Q K' <= kappa I, Q <= c I" : "||L||^2 <= kappa, Q <= c I");
     for (std::size_t k = 0; k < std::size(kQmax); ++k) {
       pg = program(sc, o, n, m, kQmax[k], gb);
       const Sdp s = pg.sdp();
@@ -262,7 +267,7 @@ DesignResult design_lmi(const Problem& pr, const DesignOptions& o) {
       if (solved(b.sdp.status) || o.objective != Objective::MinGain) break;
     }
   }
-  if (o.objective == Objective::MinGain) b.sizes = "Q <= c I for c = " + caps + "; " + b.sizes;
+  if (o.objective == Objective::MinGain) b.sizes = caps + "; " + b.sizes;
   if (!solved(b.sdp.status))
     throw NotEstablished(fmt::format("lmi: no state feedback found: the SDP solver reports {} (no proof that none "
                                      "exists; tried {})", status_text(b.sdp.status), tried(o, plants.size(), b.sizes)));
