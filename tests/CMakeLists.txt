@@ -249,8 +249,10 @@ add_test(NAME roa_unit COMMAND roa_tests)
 # time limit, the coefficient rule, scratch directories removed on signals.
 add_test(NAME convex_solver COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_solver.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
 # The LMI designs (min-gain, regions, H2, H-infinity, robust, input bound),
-# each checked against numpy/SciPy (docs/convex.md "LMI designs").
-add_test(NAME lmi_designs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lmi_designs.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
+# each checked against numpy/SciPy (docs/convex.md "LMI designs"), and tfsim
+# state of them: |u| against --umax, the family over the vertices.
+add_test(NAME lmi_designs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lmi_designs.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(lmi_designs PROPERTIES TIMEOUT 600)
 # Output variants of the convex controllers: --lang c, --scalar float, strict
 # compiles, C = C++ bit for bit, float against double, the option rules.
 add_test(NAME convex_variants COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_variants.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
@@ -288,6 +290,13 @@ add_test(NAME roa_basin COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roa_basin.sh $<TARGE
 # missing, duplicated and foreign shards, bad --shard values: exit 2.
 add_test(NAME shard COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shard.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(shard PROPERTIES TIMEOUT 600)
+# The Slurm job array (docs/scale-out.md): a one-node cluster started and
+# stopped by the test (scripts/slurm_local.sh), scripts/slurm_sweep.sbatch
+# submitting a basin and a sensitivity sweep as arrays of 4 with an afterok
+# merge: the merged reports are the unsharded bytes; a failed task cancels
+# the merge; that task rerun alone and merged by hand gives the bytes again.
+add_test(NAME slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES TIMEOUT 600)
 # docs/convex-loops.md is what scripts/state_report.sh writes (figures: written).
 add_test(NAME docs_state_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/state_report.sh
@@ -347,6 +356,16 @@ target_link_libraries(strict_ref PRIVATE PkgConfig::GINAC nlohmann_json::nlohman
 add_test(NAME strict_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/strict_run.sh $<TARGET_FILE:tfgen> $<TARGET_FILE:tfsim>
   $<TARGET_FILE:strict_ref> ${PROJECT_SOURCE_DIR})
 set_tests_properties(strict_run PROPERTIES TIMEOUT 900)
+
+# --- The Python package (docs/python.md) ---------------------------------------
+# pytest (tests/python): every kind generated and loaded, eval against the C++
+# eval bit for bit, jacobian against differences, bad shapes, dtypes and
+# headers refused with one line, and the numbers of examples/python.
+if(TARGET tfgen_python)
+  add_test(NAME python COMMAND ${TFGEN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES TIMEOUT 120 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;TFGEN_PY_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work;TFGEN_BUILD_DIR=${PROJECT_BINARY_DIR};TFGEN_CMAKE=${CMAKE_COMMAND};CXX=${CMAKE_CXX_COMPILER}")
+endif()
 
 # --- Fuzz targets and their regression inputs (docs/testing.md) ---------------
 add_subdirectory(fuzz)

@@ -116,7 +116,12 @@ void add_input_bound(LmiProgram& pg, const DesignOptions& o) {
                          }, "umax"});
 }
 
-LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m, double qmax) {
+// The gain block of min-gain: spec 2.1's [[kappa I, L], [L^T, I]] (||L||^2 = ||K Q||^2 <= kappa) or
+// [[kappa I, L], [L^T, Q]] (K Q K^T <= kappa I): with Q >= I both give ||K||^2 <= kappa; the second
+// is tighter by up to cond Q, which a decay needs large (docs/convex.md "LMI designs").
+enum class GainBlock { L, KQK };
+
+LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m, double qmax, GainBlock gb = GainBlock::L) {
   LmiProgram pg;
   pg.n = n, pg.m = m;
   const bool fz = o.objective == Objective::Feasibility, bounded = o.umax > 0;
@@ -139,11 +144,12 @@ LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m, doubl
       pg.blocks.push_back({[=](const LmiVars& v) { return MatrixXd(cap * I_(v.Q.rows()) - v.Q); }, "Q capped"});
   }
   for (std::size_t k = 0; k < sc.A.size(); ++k) add_regions(pg, sc.A[k], sc.B[k], o, sc.sigma, fz);
-  if (o.objective == Objective::MinGain) {  // [[kappa I, L], [L^T, I]] >= 0: ||L||^2 <= kappa
-    pg.blocks.push_back({[](const LmiVars& v) {
+  if (o.objective == Objective::MinGain) {
+    const bool kqk = gb == GainBlock::KQK;
+    pg.blocks.push_back({[kqk](const LmiVars& v) {
                            const int n = static_cast<int>(v.Q.rows()), m = static_cast<int>(v.L.rows());
                            MatrixXd X(m + n, m + n);
-                           X << v.s(0) * I_(m), v.L, v.L.transpose(), I_(n);
+                           X << v.s(0) * I_(m), v.L, v.L.transpose(), kqk ? v.Q : I_(n);
                            return X;
                          }, "gain"});
     pg.objective = [](const LmiVars& v) { return v.s(0); };
@@ -241,15 +247,27 @@ DesignResult design_lmi(const Problem& pr, const DesignOptions& o) {
   b.decay = o.decay;
   LmiProgram pg;
   std::string caps;
-  for (double qmax : kQmax) {
-    pg = program(sc, o, n, m, qmax);
-    const Sdp s = pg.sdp();
-    b.sizes = size_text(s);
-    b.sdp = solve_sdp(s);
-    caps += fmt::format("{}{:g}", caps.empty() ? "" : ", ", qmax);
-    if (solved(b.sdp.status) || o.objective != Objective::MinGain) break;
+  // min-gain (docs/convex.md "LMI designs"): with a decay, K Q K^T <= kappa I at each cap of Q, then spec
+  // 2.1's ||L||^2 <= kappa at each; at decay 0 the other way round (K Q K^T's infimum lies on the axis)
+  const bool second = o.objective == Objective::MinGain && o.umax == 0;
+  const bool kqk_first = second && cln::plusp(certified_decay(o));
+  const GainBlock first = kqk_first ? GainBlock::KQK : GainBlock::L, then = kqk_first ? GainBlock::L : GainBlock::KQK;
+  for (const GainBlock gb : {first, then}) {
+    if (gb == then && (!second || solved(b.sdp.status))) break;
+    if (o.objective == Objective::MinGain)
+      caps += fmt::format("{}{} for c = ", gb == first ? "" : "; then ",
+                          gb == GainBlock::KQK ? "K Q K' <= kappa I, Q <= c I" : "||L||^2 <= kappa, Q <= c I");
+    for (std::size_t k = 0; k < std::size(kQmax); ++k) {
+      pg = program(sc, o, n, m, kQmax[k], gb);
+      const Sdp s = pg.sdp();
+      b.sizes = size_text(s);
+      b.sdp = solve_sdp(s);
+      caps += fmt::format("{}{:g}", k == 0 ? "" : ", ", kQmax[k]);
+      r.gain_kqk = gb == GainBlock::KQK && solved(b.sdp.status);
+      if (solved(b.sdp.status) || o.objective != Objective::MinGain) break;
+    }
   }
-  if (o.objective == Objective::MinGain) b.sizes = "Q <= c I for c = " + caps + "; " + b.sizes;
+  if (o.objective == Objective::MinGain) b.sizes = caps + "; " + b.sizes;
   if (!solved(b.sdp.status))
     throw NotEstablished(fmt::format("lmi: no state feedback found: the SDP solver reports {} (no proof that none "
                                      "exists; tried {})", status_text(b.sdp.status), tried(o, plants.size(), b.sizes)));
