@@ -40,11 +40,6 @@ std::string join(const std::vector<std::string>& xs, bool quoted) {
   return s;
 }
 
-std::string upper(std::string s) {
-  for (auto& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 // " --lang c" (or mex), " --scalar float" as the command line gave them (none for the defaults).
 std::string variant_flags(const ControllerCode& c) {
   const Variant& v = c.variant;
@@ -102,7 +97,7 @@ EmittedFiles emit_controller(const ControllerCode& c) {
   const std::string command = c.command + variant_flags(c) + (c.jacobian ? " --jacobian" : "");
   v.insert({{"name", c.name}, {"kind", c.kind}, {"version", TFGEN_VERSION}, {"command", command},
             {"certified", c.certified}, {"law_note", c.kind == "lmi" ? " = K x" : " = c(x)/a(x)"},
-            {"guard", upper("TFGEN_" + c.name + (in_c ? "_H" : "_HPP"))}, {"par_names_decl", par_names_cpp(c)},
+            {"guard", include_guard(c.name, in_c ? "_H" : "_HPP")}, {"par_names_decl", par_names_cpp(c)},
             {"par_name_body", par_names_c(c)}});
   EmittedFiles f;
   f.files.emplace_back(c.name + (in_c ? ".h" : ".hpp"),

@@ -149,7 +149,7 @@ namespace {
 // One solve of (6.6) in coordinates x = T x~ and time tau = sigma t:
 // A~ = T^-1 A T / sigma, B~ = T^-1 B / sigma, lambda~ = lambda / sigma; the
 // same LMI, better conditioned. Back: Q = T Q~ T^T, L = L~ T^T, K = K~ T^-1.
-struct Scaled {
+struct ScaledSolve {
   Eigen::MatrixXd T;
   double sigma = 1;
   Eigen::MatrixXd Qs, Q, L, K, P;  // Qs: Q~ of the scaled problem
@@ -158,9 +158,9 @@ struct Scaled {
   std::string sizes;
 };
 
-Scaled solve_scaled(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double lambda, double gain_bound,
+ScaledSolve solve_scaled(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double lambda, double gain_bound,
                     const Eigen::MatrixXd& T, double sigma) {
-  Scaled r;
+  ScaledSolve r;
   r.T = T;
   r.sigma = sigma;
   const int n = static_cast<int>(A.rows()), m = static_cast<int>(B.cols());
@@ -195,7 +195,6 @@ Eigen::MatrixXd sqrt_psd(const Eigen::MatrixXd& Q) {
   return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
 }
 
-constexpr double kMinMargin = 1e-7;  // of the scaled problem
 constexpr int kRecentres = 8;
 
 }  // namespace
@@ -213,7 +212,7 @@ LmiResult synthesize_lmi(const Problem& pr, const Rational& decay, double gain_b
   // coordinates re-centred on the last Q, up to kRecentres times.
   const double sigma = std::max(1.0, lambda + A.norm() + B.norm());
   Eigen::MatrixXd T = Eigen::MatrixXd::Identity(A.rows(), A.rows());
-  Scaled best, cur;
+  ScaledSolve best, cur;
   int solves = 0;
   for (int k = 0; k <= 1 + (gain_bound > 0 ? 0 : kRecentres); ++k) {
     cur = solve_scaled(A, B, lambda, gain_bound, T, k == 0 ? 1.0 : sigma);

@@ -30,6 +30,10 @@ struct LmiCheck {  // independent of the solver, on K and P as emitted
   std::string why;            // where the exact check fails
 };
 
+// The margin t of a solve (of the problem scaled in time) that counts as a
+// found gain; below it CSDP's answer is no evidence of feasibility.
+constexpr double kMinMargin = 1e-7;
+
 struct LmiResult {
   Linear lin;
   Rational decay;

@@ -22,9 +22,8 @@ constexpr double kEps = 1e-7;        // the margin of a strict inequality (scale
 // min-gain: Q <= qmax I, qmax the first of these with a solution (the condition number allowed to Q;
 // a larger one for a faster decay).
 constexpr double kQmax[] = {1e3, 1e6, 1e9};
-constexpr double kMinMargin = 1e-7;  // feasibility: the margin t that counts as found
 
-struct Scaled {
+struct ScaledPlants {
   std::vector<MatrixXd> A, B;  // per plant, divided by sigma
   MatrixXd Bw, C, D;
   double sigma = 1;
@@ -66,7 +65,7 @@ void add_regions(LmiProgram& pg, const MatrixXd& A, const MatrixXd& B, const Des
 }
 
 // H2 (first block per plant) and H-infinity blocks of spec 2.1.
-void add_performance(LmiProgram& pg, const Scaled& sc, const DesignOptions& o) {
+void add_performance(LmiProgram& pg, const ScaledPlants& sc, const DesignOptions& o) {
   const MatrixXd Bw = sc.Bw, C = sc.C, D = sc.D;
   const int nw = static_cast<int>(Bw.cols()), nz = static_cast<int>(C.rows());
   const auto Z = [C, D](const LmiVars& v) -> MatrixXd { return C * v.Q + D * v.L; };
@@ -116,7 +115,7 @@ void add_input_bound(LmiProgram& pg, const DesignOptions& o) {
                          }, "umax"});
 }
 
-LmiProgram program(const Scaled& sc, const DesignOptions& o, int n, int m, double qmax) {
+LmiProgram program(const ScaledPlants& sc, const DesignOptions& o, int n, int m, double qmax) {
   LmiProgram pg;
   pg.n = n, pg.m = m;
   const bool fz = o.objective == Objective::Feasibility, bounded = o.umax > 0;
@@ -223,7 +222,7 @@ DesignResult design_lmi(const Problem& pr, const DesignOptions& o) {
     for (const auto& p : box_vertices(pr)) plants.push_back(plant_at(pr, p));
   else
     plants.push_back({{}, linearize(pr)});
-  Scaled sc;
+  ScaledPlants sc;
   double scale = cln::double_approx(o.decay);
   for (const auto& g : o.regions) scale = std::max({scale, g.a, std::abs(g.q) + g.r});
   double data = 0;

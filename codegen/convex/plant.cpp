@@ -72,11 +72,6 @@ std::vector<std::vector<GiNaC::ex>> lyapunov_P(const Problem& pr, const json& ma
   return out;
 }
 
-std::string upper(std::string s) {
-  for (auto& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 }  // namespace
 
 Problem linearised(const Problem& pr) {
@@ -143,7 +138,7 @@ PlantCode plant_code(const Problem& pr, const json& controller) {
   if (pr.q() == 0) v["par_list"] = "(none)";
   v.insert({{"name", pc.name}, {"problem", pr.name}, {"version", TFGEN_VERSION},
             {"controller", controller.is_null() ? std::string("(none)") : controller.value("name", std::string("?"))},
-            {"certificate", note}, {"guard", upper("TFGEN_" + pc.name + "_HPP")},
+            {"certificate", note}, {"guard", include_guard(pc.name, "_HPP")},
             {"par_names_decl", pr.q() == 0 ? "constexpr const char* const* PAR_NAMES = nullptr;  // no parameters"
                                            : "constexpr const char* PAR_NAMES[N_PAR] = {" + v["par_names"] + "};"}});
   pc.header = render(convex_template_text("plant.hpp.in"), v);

@@ -55,11 +55,6 @@ std::string group_doc(const std::vector<OutputGroup>& gs, const std::vector<std:
   return s;
 }
 
-std::string upper(std::string s) {
-  for (auto& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 }  // namespace
 
 std::vector<OutputGroup> output_groups(const std::vector<std::string>& out) {

@@ -1,5 +1,6 @@
 #include "emit/render.hpp"
 
+#include <cctype>
 #include <stdexcept>
 
 namespace tfgen {
@@ -26,5 +27,12 @@ std::string render(const std::string& tpl, const std::map<std::string, std::stri
   out.append(tpl, pos, std::string::npos);
   return out;
 }
+
+std::string upper(std::string s) {
+  for (auto& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return s;
+}
+
+std::string include_guard(const std::string& name, const std::string& suffix) { return upper("TFGEN_" + name + suffix); }
 
 }  // namespace tfgen

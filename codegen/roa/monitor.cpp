@@ -41,11 +41,6 @@ std::string gamma_literal(const Rational& g, Scalar s) {
   return fmt::format("{:.17g}", d);
 }
 
-std::string upper(std::string s) {
-  for (auto& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 std::string quoted(const std::vector<std::string>& xs) {
   std::string s;
   for (std::size_t i = 0; i < xs.size(); ++i) s += (i ? ", \"" : "\"") + xs[i] + "\"";
@@ -72,7 +67,7 @@ std::vector<std::pair<std::string, std::string>> monitor_files(const ClosedLoop&
   const std::string V_text = convex::poly_string(convex::terms_of(c.V, cl.xp()), cl.names());
   v.insert({{"name", name}, {"version", TFGEN_VERSION}, {"command", command}, {"V", V_text},
             {"gamma", convex::rat_str(c.gamma)}, {"gamma_literal", gamma_literal(c.gamma, variant.scalar)},
-            {"certificate", cl.pr.name + ".roa.json"}, {"guard", upper("TFGEN_" + name + (in_c ? "_H" : "_HPP"))},
+            {"certificate", cl.pr.name + ".roa.json"}, {"guard", include_guard(name, in_c ? "_H" : "_HPP")},
             {"in_names", quoted(S.in)}});
   std::vector<std::pair<std::string, std::string>> files;
   files.emplace_back(name + (in_c ? ".h" : ".hpp"), render(roa_template_text(in_c ? "roa.h.in" : "roa.hpp.in"), v));

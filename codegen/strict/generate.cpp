@@ -16,11 +16,6 @@ namespace {
 
 using nlohmann::ordered_json;
 
-std::string upper(std::string s) {
-  for (auto& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 std::string text_of(const ordered_json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
 
 std::string join(const std::vector<std::string>& xs, const std::string& sep) {
@@ -52,7 +47,7 @@ std::string header(const Problem& pr, const Options& o, const Design& d, const E
             {"damping_note", pr.damping ? ", nonlinear damping of Section 4.3" : ""},
             {"kappa_note", pr.damping ? ", kappa[i] >= 0" : ""},
             {"kappa_term", pr.damping ? " + kappa_i |w_i|^2" : ""},
-            {"guard", upper("TFGEN_" + pr.name + (c ? "_H" : "_HPP"))},
+            {"guard", include_guard(pr.name, c ? "_H" : "_HPP")},
             {"jacobian", jac ? jacobian_text(pr, o, d.unit.slots(), *jac) : ""}});
   return render(strict_template_text(c ? "strict.h.in" : "strict.hpp.in"), v);
 }

@@ -32,8 +32,7 @@ PlantCode plant_code(const Problem& pr) {
   }
   const Emitted em = emit(unit, Variant{});
   std::map<std::string, std::string> v = values(unit.slots(), em);
-  std::string guard = "TFGEN_" + pc.name + "_HPP";
-  for (auto& ch : guard) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  const std::string guard = include_guard(pc.name, "_HPP");
   v.insert({{"name", pc.name}, {"problem", pr.name}, {"version", TFGEN_VERSION}, {"guard", guard}});
   pc.header = render(strict_template_text("strict_plant.hpp.in"), v);
   return pc;

@@ -14,8 +14,7 @@ namespace tfgen::strict {
 std::string render_step(const Problem& pr, const Options& o) {
   const bool c = o.variant.lang == Lang::C;
   const ScalarStyle style = scalar_style(o.variant);
-  std::string guard = "TFGEN_" + pr.name + (c ? "_STEP_H" : "_STEP_HPP");
-  for (auto& ch : guard) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  const std::string guard = include_guard(pr.name, c ? "_STEP_H" : "_STEP_HPP");
   // The copies, element by element (compilers turn copy loops into memcpy calls).
   const std::string st = c ? "s->" : "s.";
   const std::size_t n = pr.n(), p = pr.p(), th = 2 * n + 1;

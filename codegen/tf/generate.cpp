@@ -26,11 +26,6 @@ std::string known_list(const Spec& spec, const std::string& sep) {
   return s;
 }
 
-std::string upper(std::string s) {
-  for (auto& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 std::string design_name(const Spec& spec) { return spec.design == DesignKind::Robust ? "robust" : "ideal"; }
 
 // jacobian(in, par, jac) of the header: the core's Jacobian body in
@@ -63,7 +58,7 @@ std::string render_header(const Design& d, const OutputOptions& opt, const Emitt
       {"q", std::to_string(L.q)},
       {"known", spec.known.empty() ? "none" : known_list(spec, ", ")},
       {"command", canonical_command(spec, opt, false)},
-      {"guard", upper("TFGEN_" + spec.name + (c ? "_H" : "_HPP"))},
+      {"guard", include_guard(spec.name, c ? "_H" : "_HPP")},
   });
   return render(template_text(c ? "controller.h.in" : "controller.hpp.in"), v);
 }

@@ -574,8 +574,7 @@ SensitivityCode sensitivity_code(const Spec& spec, const std::string& input, con
   std::vector<std::string> out_names;
   const std::string outs = nu_outs(ws.at.at(root), c.I, c.J, out_names);
 
-  std::string guard = "TFGEN_" + c.name + "_HPP";
-  for (auto& ch : guard) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  const std::string guard = include_guard(c.name, "_HPP");
   std::string known;
   for (const auto& [i, text] : spec.known_text) known += (known.empty() ? "" : ", ") + spec.theta_name(i) + "=" + text;
   const std::map<std::string, std::string> v = {

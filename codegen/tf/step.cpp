@@ -13,11 +13,6 @@
 namespace tfgen {
 namespace {
 
-std::string upper(std::string s) {
-  for (auto& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 std::size_t slot_index(const std::vector<std::string>& slots, const std::string& name) {
   for (std::size_t i = 0; i < slots.size(); ++i)
     if (slots[i] == name) return i;
@@ -97,7 +92,7 @@ std::string render_step(const Design& d, const OutputOptions& opt) {
       {"T", style.type},
       {"f", style.literal_suffix},
       {"include", spec.name + (c ? ".h" : ".hpp")},
-      {"guard", upper("TFGEN_" + spec.name + (c ? "_STEP_H" : "_STEP_HPP"))},
+      {"guard", include_guard(spec.name, c ? "_STEP_H" : "_STEP_HPP")},
       {"in_y", std::to_string(slot_index(L.in, "y"))},
       {"in_x", std::to_string(in_x)},
       {"par_k", std::to_string(par_k)},
