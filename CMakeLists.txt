@@ -50,4 +50,5 @@ if(TFGEN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+include(cmake/build_speed.cmake)
 include(cmake/install.cmake)

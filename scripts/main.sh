@@ -4,8 +4,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # The tests and benchmarks are not configured: their packages come with
-# scripts/setup.sh --tests (scripts/test.sh turns them on).
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTFGEN_BUILD_TESTS=OFF -DTFGEN_BUILD_BENCH=OFF >/dev/null
+# scripts/setup.sh --tests (scripts/test.sh turns them on). A unity build
+# with the library headers precompiled once (cmake/build_speed.cmake).
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTFGEN_BUILD_TESTS=OFF -DTFGEN_BUILD_BENCH=OFF \
+  -DCMAKE_UNITY_BUILD=ON -DTFGEN_PCH=ON >/dev/null
 cmake --build build -j"$(nproc)" --target tfgen tfsim
 out=runs/main
 mkdir -p "$out"
