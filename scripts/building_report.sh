@@ -3,7 +3,9 @@
 # of Figure 4.3), reproduced with `tfsim building`, and docs/building.md
 # written from the runs. Runs, in runs/building/:
 #   taft         Taft (RSN15_KERN_TAF021), both coordinates, G = 5..30, CSV + figures
-#   taft-mc      the same with --monte-carlo 20 (seed 1) over the +-20 % intervals
+#   taft-mc      the same with --monte-carlo 20 (seed 1) over the +-20 % intervals,
+#                run as 4 shards (taft-mc-shard-I, --shard I/4) and merged by
+#                `tfsim merge`: the same report as the unsharded command
 #   loma         Loma Prieta (LOMAP_GIL067), the thesis's second record
 #   synthetic    the built-in synthetic record
 #   pole-P       Taft with K(s) = (s + P)^4, P = 20 30 40 50 60 80 100
@@ -15,6 +17,13 @@
 # figures/ there instead of docs/, TFGEN_RUNS_DIR the runs instead of
 # runs/building, TFGEN_GROUND_MOTIONS reads the PEER records from there
 # instead of ../shared/data/ground-motions.
+# The Monte Carlo's draws (every shard's items, by draw) are also written to
+# $docs/data/building_taft_mc.json. TFGEN_BUILDING_MC_SHARD=I runs only shard
+# I of the Monte Carlo, requires its draws to be exactly those of the
+# checked-in docs/data/building_taft_mc.json (else exit 1: the file is stale)
+# and takes the other shards' draws from that file: the page is then written
+# from the same bytes at a quarter of the Monte Carlo's cost
+# (tests/docs_stale.sh, docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tfsim=${1:-build}
@@ -36,7 +45,44 @@ run() {
   "$tfsim" building --quiet --out "$out/$name" "$@" || [ $? -eq 1 ]
 }
 run taft --record "$taft"
-run taft-mc --record "$taft" --monte-carlo 20 --seed 1 --no-csv --no-plots
+mc_args=(--record "$taft" --monte-carlo 20 --seed 1 --no-csv --no-plots)
+mc_shards=4
+mc_data=docs/data/building_taft_mc.json  # the checked-in draws
+mc_only=${TFGEN_BUILDING_MC_SHARD:-}
+if [ -n "$mc_only" ] && ! { [ "$mc_only" -ge 1 ] && [ "$mc_only" -le "$mc_shards" ]; } 2>/dev/null; then
+  echo "building_report.sh: TFGEN_BUILDING_MC_SHARD must be 1..$mc_shards, not '$mc_only'" >&2; exit 2
+fi
+mc_dirs=()
+for i in $(seq 1 "$mc_shards"); do
+  mc_dirs+=("$out/taft-mc-shard-$i")
+  if [ -z "$mc_only" ] || [ "$i" = "$mc_only" ]; then
+    run "taft-mc-shard-$i" "${mc_args[@]}" --shard "$i/$mc_shards"
+  fi
+done
+# The draws of the shard that ran SHARD.json against the checked-in ones;
+# the other shards' files from it (the same sweep: identity, settings, argv)
+# with their items from the checked-in draws.
+if [ -n "$mc_only" ]; then
+  ran=$out/taft-mc-shard-$mc_only/shard.json
+  if ! cmp -s <(jq -c '.items' "$ran") \
+              <(jq -c --argjson i "$mc_only" --argjson n "$mc_shards" '[.[] | select(.index % $n == $i - 1)]' "$mc_data"); then
+    echo "building_report.sh: the draws of Monte Carlo shard $mc_only/$mc_shards differ from $mc_data:" \
+         "the file is stale (rerun scripts/building_report.sh without TFGEN_BUILDING_MC_SHARD)" >&2
+    exit 1
+  fi
+  for i in $(seq 1 "$mc_shards"); do
+    [ "$i" = "$mc_only" ] && continue
+    rm -rf "${out:?}/taft-mc-shard-$i"; mkdir -p "$out/taft-mc-shard-$i"
+    jq --argjson i "$i" --argjson n "$mc_shards" --slurpfile d "$mc_data" \
+      '.shard = $i | .items = [$d[0][] | select(.index % $n == $i - 1)]' "$ran" >"$out/taft-mc-shard-$i/shard.json"
+  done
+fi
+rm -rf "${out:?}/taft-mc"
+"$tfsim" merge --out "$out/taft-mc" "${mc_dirs[@]}" >/dev/null
+mkdir -p "$docs/data"
+# One draw a line: {"index": d, "result": [its cases]}, in the order of d.
+{ echo "["; jq -s -c '[.[].items[]] | sort_by(.index) | .[]' "${mc_dirs[@]/%//shard.json}" | sed '$!s/$/,/'; echo "]"; } \
+  >"$docs/data/building_taft_mc.json"
 run loma --record "$loma"
 run synthetic --no-csv
 poles="20 30 40 50 60 80 100"

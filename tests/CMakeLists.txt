@@ -230,6 +230,10 @@ add_test(NAME docs_building_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/building_report.sh
           ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/docs/building.md ${TFGEN_GROUND_MOTIONS})
 set_tests_properties(docs_sensitivity_stale docs_building_stale PROPERTIES LABELS "docs;slow" TIMEOUT 900)
+# The building page's Monte Carlo: shard 1 of 4 (draws 0, 4, 8, 12, 16) run
+# and required to be exactly those draws of docs/data/building_taft_mc.json,
+# the other shards from that file; the page byte for byte from their merge.
+set_property(TEST docs_building_stale APPEND PROPERTY ENVIRONMENT "TFGEN_BUILDING_MC_SHARD=1")
 
 # --- Convex synthesis (issue 12, docs/convex.md) -------------------------------
 # Examples 6.1 and 6.4, the SymPy + cvxopt peer, certificates, --check, strict
