@@ -214,12 +214,13 @@ check "summary.json: the diagnosis with the pole and the periods" \
   grep -q '"diagnosis": "stopped by --max-steps after 20000 steps at t = .*pole at -1\.0[0-9]e+11.*explicit method needs h < .*step_rk4 a sampling period below .*--integrator rosenbrock' "$stiff/summary.json"
 check "summary.json has \"status\": \"stopped\"" summary_has "$stiff/summary.json" status '"stopped"'
 check "summary.json names the fastest pole" grep -q '"abs": 10[0-9]*\.' "$stiff/summary.json"
-# --max-wall: the same loop stops within the limit (1 s here), whatever the method.
+# --max-wall: the same loop with every other default (auto, K(s) = (s + 4)^4) stops within the limit (1 s
+# here), whatever the method, with the diagnosis (the pole) instead of grinding.
 t0=$(date +%s)
 run_tfsim --n 4 --rho 4 !--known --plant b0=2,a3=1,a2=0,a1=-1,a0=0.5 --gains kappa=0.5 --max-wall 1 --t-end 30 \
   --out "$OUT/stiff_wall"
 check "--max-wall 1 stops the run with the diagnosis in a few seconds (rc $RC, $(( $(date +%s) - t0 )) s)" \
-  bash -c "[ $RC -eq 1 ] && grep -q 'stopped by --max-wall' '$tmp/stderr' && [ $(( $(date +%s) - t0 )) -lt 20 ]"
+  bash -c "[ $RC -eq 1 ] && grep -q 'cannot go on: stopped by --max-wall.*pole at' '$tmp/stderr' && [ $(( $(date +%s) - t0 )) -lt 20 ]"
 # With K(s) = (s + 1)^4 the n = rho = 4 loops run (auto: Rosenbrock with the exact Jacobian): the first 5 s with
 # V non-increasing and the bounds holding, unstable (b0=2,a3=1,a2=0,a1=-1,a0=0.5) and stable plant (a0 = 0 known).
 for p in "b0=2,a3=1,a2=0,a1=-1,a0=0.5|" "b0=1,a3=1,a2=3,a1=2|a0=0"; do
@@ -229,13 +230,11 @@ for p in "b0=2,a3=1,a2=0,a1=-1,a0=0.5|" "b0=1,a3=1,a2=3,a1=2|a0=0"; do
   check "n = rho = 4, K = (s+1)^4, $plant: 5 s, status ok, V non-increasing, bounds hold (rc $RC)" \
     bash -c "[ $RC -eq 0 ] && grep -q '\"status\": \"ok\"' '$OUT/r4/summary.json' && grep -q '\"V_increased\": false' '$OUT/r4/summary.json' && grep -q '\"violated\": \[\]' '$OUT/r4/summary.json'"
 done
-# With the default K(s) = (s + 4)^4 and every default (auto, --max-wall 60): the run ends within a minute
-# with the diagnosis, instead of grinding.
-t0=$(date +%s)
-run_tfsim --n 4 --rho 4 !--known --plant b0=2,a3=1,a2=0,a1=-1,a0=0.5 --gains kappa=0.5 --t-end 30 --out "$OUT/r4d"
-dt=$(( $(date +%s) - t0 ))
-check "n = rho = 4, default gains: stopped with the diagnosis within a minute and a little ($dt s, rc $RC)" \
-  bash -c "[ $RC -eq 1 ] && [ $dt -le 75 ] && grep -q 'cannot go on: .*pole at' '$tmp/stderr'"
+# With every default, the --max-wall 1 run above with the default limit: it ends within a minute with the
+# diagnosis, instead of grinding. The default limit, from a run that does not give --max-wall, is 60 s (the
+# 60 s of that run itself are not spent here: the 1 s run shows the limit stops this loop with the diagnosis).
+check "the default --max-wall is 60 s (summary.json of a run without --max-wall)" \
+  summary_has "$OUT/r4/summary.json" max_wall '60(\.0)?'
 expect_error "--max-steps must be >= 0" "--max-steps and --max-wall must be >= 0" --max-steps -1
 
 echo "== 4. normal run"
