@@ -35,6 +35,12 @@ fig=$docs/figures
 records=${TFGEN_GROUND_MOTIONS:-../shared/data/ground-motions}
 taft=$records/RSN15_KERN_TAF021.AT2
 loma=$records/LOMAP_GIL067.AT2
+mc_shards=4                              # the Monte Carlo's shards
+mc_data=docs/data/building_taft_mc.json  # the checked-in draws
+mc_only=${TFGEN_BUILDING_MC_SHARD:-}
+if [ -n "$mc_only" ] && ! { [ "$mc_only" -ge 1 ] && [ "$mc_only" -le "$mc_shards" ]; } 2>/dev/null; then
+  echo "building_report.sh: TFGEN_BUILDING_MC_SHARD must be 1..$mc_shards, not '$mc_only'" >&2; exit 2
+fi
 mkdir -p "$out" "$fig"
 
 # run NAME [tfsim building options...]; a failed case (exit 1) is kept and reported.
@@ -46,12 +52,6 @@ run() {
 }
 run taft --record "$taft"
 mc_args=(--record "$taft" --monte-carlo 20 --seed 1 --no-csv --no-plots)
-mc_shards=4
-mc_data=docs/data/building_taft_mc.json  # the checked-in draws
-mc_only=${TFGEN_BUILDING_MC_SHARD:-}
-if [ -n "$mc_only" ] && ! { [ "$mc_only" -ge 1 ] && [ "$mc_only" -le "$mc_shards" ]; } 2>/dev/null; then
-  echo "building_report.sh: TFGEN_BUILDING_MC_SHARD must be 1..$mc_shards, not '$mc_only'" >&2; exit 2
-fi
 mc_dirs=()
 for i in $(seq 1 "$mc_shards"); do
   mc_dirs+=("$out/taft-mc-shard-$i")
