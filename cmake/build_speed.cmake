@@ -4,10 +4,11 @@
 # -DTFGEN_PCH=ON: the headers of GiNaC, Eigen, CLI11, fmt and nlohmann/json
 # (and the standard headers most files use) are parsed once, into the
 # precompiled header of tfgen_pch, which every C++ target of the
-# subdirectories reuses. scripts/main.sh and scripts/test.sh turn it on
-# with the unity build (-DCMAKE_UNITY_BUILD=ON); off by default because
+# subdirectories reuses. scripts/main.sh turns it on with the unity build
+# (-DCMAKE_UNITY_BUILD=ON) for tfgen and tfsim; off by default because
 # ccache does not cache a compile that uses a precompiled header unless its
-# sloppiness allows it.
+# sloppiness allows it, and because the tests are not yet checked as a
+# unity build (scripts/test.sh turns both off).
 option(TFGEN_PCH "Precompile the library headers once for every target" OFF)
 
 # Every target of DIR and its subdirectories built from C++ sources.
