@@ -222,7 +222,8 @@ add_test(NAME embedded_regenerate
 # --- Generated docs (issue 10) -----------------------------------------------
 # scripts/sensitivity_report.sh and scripts/building_report.sh must write
 # exactly the checked-in docs/sensitivity.md and docs/building.md (figures:
-# written, not byte-compared). Slow: ~0.5 and ~5 min on 2 cores (label docs).
+# written, not byte-compared). Slow (label docs): the building page ~4 min
+# of CPU, most of it the sweeps outside the Monte Carlo (docs/benchmarks.md).
 add_test(NAME docs_sensitivity_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/sensitivity_report.sh
           ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/docs/sensitivity.md)

@@ -4,7 +4,9 @@
 # against the checked-in one. Tables and text must be byte-identical; only
 # the wall-clock time of the building sweep ("X s on N threads when this page
 # was generated") is masked, as it is measured, not computed. Figures are
-# gnuplot output: checked to exist as PNG files, not byte-compared.
+# gnuplot output: checked to exist as PNG files, not byte-compared. The
+# building page's script runs one shard of its Monte Carlo when CTest sets
+# TFGEN_BUILDING_MC_SHARD (scripts/building_report.sh, docs/testing.md).
 # Usage: docs_stale.sh SCRIPT BUILD_DIR CHECKED_IN_PAGE [GROUND_MOTIONS_DIR]
 set -u
 script=$1 build=$2 page=$3
