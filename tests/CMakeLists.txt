@@ -222,7 +222,8 @@ add_test(NAME embedded_regenerate
 # --- Generated docs (issue 10) -----------------------------------------------
 # scripts/sensitivity_report.sh and scripts/building_report.sh must write
 # exactly the checked-in docs/sensitivity.md and docs/building.md (figures:
-# written, not byte-compared). Slow: ~0.5 and ~5 min on 2 cores (label docs).
+# written, not byte-compared). Slow (label docs): the building page ~4 min
+# of CPU, most of it the sweeps outside the Monte Carlo (docs/benchmarks.md).
 add_test(NAME docs_sensitivity_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/sensitivity_report.sh
           ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/docs/sensitivity.md)
@@ -230,6 +231,10 @@ add_test(NAME docs_building_stale
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stale.sh ${PROJECT_SOURCE_DIR}/scripts/building_report.sh
           ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/docs/building.md ${TFGEN_GROUND_MOTIONS})
 set_tests_properties(docs_sensitivity_stale docs_building_stale PROPERTIES LABELS "docs;slow" TIMEOUT 900)
+# The building page's Monte Carlo: shard 1 of 4 (draws 0, 4, 8, 12, 16) run
+# and required to be exactly those draws of docs/data/building_taft_mc.json,
+# the other shards from that file; the page byte for byte from their merge.
+set_property(TEST docs_building_stale APPEND PROPERTY ENVIRONMENT "TFGEN_BUILDING_MC_SHARD=1")
 
 # --- Convex synthesis (issue 12, docs/convex.md) -------------------------------
 # Examples 6.1 and 6.4, the SymPy + cvxopt peer, certificates, --check, strict
