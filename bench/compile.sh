@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # First-run benchmark of tfsim (cold compile cache: generate, compile the
 # controller with its Jacobian, run, plot), printed as a Markdown table: for
-# n = rho = 3, 4, 5, the old settings (g++, eval and jacobian as one
-# function each) beside the new ones (clang++, a body of more than 1000
-# assignments in part functions of 200), each compiler with and without
-# parts (TFGEN_PART_LINES=0: one function).
+# n = rho = 3, 4, 5, the settings side by side: the compiler (g++, clang++),
+# the bodies (TFGEN_PART_LINES=0: one function each; the default: a body of
+# more than 1000 assignments in part functions of 200) and the Jacobian
+# (emitted derivative code, or forward-mode differentiation of eval at run
+# time; TFGEN_FORWARD_ABOVE: forward above that many temporaries of eval,
+# the default 500).
 # Columns: wall of the whole command; CPU (user + sys of tfsim and the
 # compiler: on a loaded machine closer to what an idle one would take);
 # tfsim's own compile time (summary.json); peak RSS (the largest of tfsim and
-# the compiler); then eval and jacobian per call from the compiled object
-# (bench/compile_eval.cpp, best of 5 rounds).
+# the compiler); eval and jacobian per call from the compiled object
+# (bench/compile_eval.cpp, best of 5 rounds); the 1-minute load average when
+# the run started.
 # Usage: bench/compile.sh [path/to/tfsim]   (default build/runtime/tfsim)
 #   NS="3 4" runs fewer sizes; ONLY=REGEX only the settings whose label
 #   matches (e.g. ONLY=default); LIMIT=600 is the time limit of one run in
@@ -27,33 +30,39 @@ c++ -std=c++17 -O2 "$root/bench/compile_eval.cpp" -o "$tmp/compile_eval" -ldl
 # The loop of each size: the plant of issue's n = rho = 4 command, extended.
 declare -A plant=([3]="b0=2,a2=1,a1=-1,a0=0.5" [4]="b0=2,a3=1,a2=0,a1=-1,a0=0.5" [5]="b0=2,a4=1,a3=0,a2=0,a1=-1,a0=0.5")
 declare -A k=([3]="3,3,1" [4]="4,6,4,1" [5]="5,10,10,5,1")
-# label | compiler | TFGEN_PART_LINES (0: one function; empty: the default,
-# parts of 200 for a body of more than 1000 assignments)
-settings=("g++, one function (before)|g++|0" "g++, parts|g++|"
-          "clang++, one function|clang++|0" "clang++, parts (the default)|clang++|")
-
-echo "| n = ρ | compiler, bodies | first run, wall s | CPU s | compile s | peak RSS MB | eval µs | jacobian µs |"
-echo "|---|---|---|---|---|---|---|---|"
+# label | compiler (empty: tfsim's choice) | TFGEN_PART_LINES (0: one function; empty: the default,
+# parts of 200 for a body of more than 1000 assignments) | TFGEN_FORWARD_ABOVE
+# (0: forward mode always; 1000000000: the emitted Jacobian always; empty: the
+# default, forward above 500 temporaries)
+emitted=1000000000
+settings=("g++, one function, emitted jacobian|g++|0|$emitted" "g++, parts, emitted jacobian|g++||$emitted"
+          "clang++, parts, emitted jacobian (before)|clang++||$emitted"
+          "g++, parts, forward-mode jacobian|g++||0" "clang++, parts, forward-mode jacobian|clang++||0"
+          "the default (no --cxx)|||")
+echo "| n = ρ | compiler, bodies, jacobian | first run, wall s | CPU s | compile s | peak RSS MB | eval µs | jacobian µs | load |"
+echo "|---|---|---|---|---|---|---|---|---|"
 for n in $ns; do
   for s in "${settings[@]}"; do
-    IFS='|' read -r label cxx lines <<<"$s"
+    IFS='|' read -r label cxx lines above <<<"$s"
     [[ $label =~ $only ]] || continue
     rm -rf "$tmp/cache" "$tmp/out"
+    load=$(cut -d' ' -f1 /proc/loadavg)
+    cxxarg=(); [ -z "$cxx" ] || cxxarg=(--cxx "$cxx")
     set +e
-    TFGEN_PART_LINES=$lines timeout "$limit" /usr/bin/time -f "%e %U %S %M" -o "$tmp/time" \
+    TFGEN_PART_LINES=$lines TFGEN_FORWARD_ABOVE=$above timeout "$limit" /usr/bin/time -f "%e %U %S %M" -o "$tmp/time" \
       "$tfsim" --n "$n" --rho "$n" --plant "${plant[$n]}" --gains kappa=0.5 --k "${k[$n]}" --t-end 5 \
-      --cxx "$cxx" --cache "$tmp/cache" --out "$tmp/out" --quiet >/dev/null 2>"$tmp/err"
+      "${cxxarg[@]}" --cache "$tmp/cache" --out "$tmp/out" --quiet >/dev/null 2>"$tmp/err"
     rc=$?
     set -e
     if [ $rc -ne 0 ] || [ ! -s "$tmp/time" ]; then
       why="> $limit"; [ $rc -eq 124 ] || why="failed (exit $rc: $(head -c 80 "$tmp/err"))"
-      echo "| $n | $label | $why | — | — | — | — | — |"
+      echo "| $n | $label | $why | — | — | — | — | — | $load |"
       continue
     fi
     read -r wall user sys rss <"$tmp/time"
     compile=$(grep -m1 '"compile_seconds": ' "$tmp/out/summary.json" | sed -E 's/.*": ([^,]*),?$/\1/')
     read -r e j < <("$tmp/compile_eval" "$(find "$tmp/cache" -name '*.so' | head -1)" 100)
-    printf '| %s | %s | %.1f | %.1f | %.1f | %d | %s | %s |\n' "$n" "$label" "$wall" "$(echo "$user + $sys" | bc)" \
-      "$compile" $((rss / 1024)) "$e" "$j"
+    printf '| %s | %s | %.1f | %.1f | %.1f | %d | %s | %s | %s |\n' "$n" "$label" "$wall" "$(echo "$user + $sys" | bc)" \
+      "$compile" $((rss / 1024)) "$e" "$j" "$load"
   done
 done

@@ -93,13 +93,20 @@ endforeach()
 string(APPEND robust_registry "namespace tfgen_test {\nstruct RobustCase {\n  const char* id;\n  int n, rho;\n  const char* known;\n  void (*eval)(const double*, const double*, double*) noexcept;\n  int n_in, n_par, n_out;\n};\ninline const RobustCase kRobustCases[] = {\n${robust_table}};\n}\n")
 file(WRITE ${gen_dir}/robust_cases.hpp.new "${robust_registry}")
 configure_file(${gen_dir}/robust_cases.hpp.new ${gen_dir}/robust_cases.hpp COPYONLY)
-# Two headers with jacobian() (--jacobian), for compile_warnings (g++ and clang++).
-foreach(c "n3_m0_jac|--n;3;--rho;3" "r_n4_m2_jac|--n;4;--rho;2;--design;robust")
+# Headers with jacobian() for compile_warnings (g++ and clang++): two by
+# --jacobian, two by --forward-jacobian (the second with its bodies in part
+# functions of 40, TFGEN_PART_LINES: eval's on duals too).
+foreach(c "n3_m0_jac|0|--n;3;--rho;3;--jacobian" "r_n4_m2_jac|0|--n;4;--rho;2;--design;robust;--jacobian"
+          "n3_m0_fwd|0|--n;3;--rho;3;--forward-jacobian" "n3_m0_fwd_parts|40|--n;3;--rho;3;--forward-jacobian")
   string(REPLACE "|" ";" f "${c}")
   list(GET f 0 id)
-  list(SUBLIST f 1 -1 args)
+  list(GET f 1 part_lines)
+  list(SUBLIST f 2 -1 args)
+  if(part_lines EQUAL 0)
+    set(part_lines "")
+  endif()
   add_custom_command(OUTPUT ${gen_dir}/case_${id}.hpp ${gen_dir}/case_${id}.json
-    COMMAND $<TARGET_FILE:tfgen> ${args} --jacobian --name case_${id} --out ${gen_dir}
+    COMMAND ${CMAKE_COMMAND} -E env TFGEN_PART_LINES=${part_lines} $<TARGET_FILE:tfgen> ${args} --name case_${id} --out ${gen_dir}
     DEPENDS tfgen VERBATIM)
   list(APPEND gen_headers ${gen_dir}/case_${id}.hpp)
 endforeach()

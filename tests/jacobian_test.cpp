@@ -15,7 +15,9 @@
 //   - C double = C++ double and C float = C++ float bit for bit; float within
 //     1e-5 of double, normwise per output, max_i |Jf − J| ≤ 1e-5 (1 + max_i |J|);
 // and the header and manifest with --jacobian are those without it, plus the
-// jacobian (eval untouched).
+// jacobian (eval untouched). --forward-jacobian (n = ρ = 3, and 4 whose eval
+// is printed in part functions): the same CLN bound, exactly 0 outside the
+// emitted pattern, within 1e-12 of the emitted jacobian, eval bit for bit.
 #include "robust_support.hpp"
 
 #include "emit/dag.hpp"
@@ -529,6 +531,81 @@ void check_problem(const Problem& p, int points) {
   CHECK(worst_float <= 1e-5);
 }
 
+// ---- By forward mode (--forward-jacobian) -------------------------------------
+
+// tfgen --n N --rho N --forward-jacobian into dir/jac, and without into
+// dir/plain, named fwd_ID.
+Header forward_header(int n, const fs::path& root) {
+  const std::string id = "fwd_n" + std::to_string(n);
+  Header h{kCppD, id, root / id, id};
+  const std::string command = std::string(TFGEN_TFGEN) + " --n " + std::to_string(n) + " --rho " + std::to_string(n) +
+                              " --name " + id;
+  run(command + " --forward-jacobian --out " + (h.dir / "jac").string() + " > /dev/null");
+  run(command + " --out " + (h.dir / "plain").string() + " > /dev/null");
+  return h;
+}
+
+// The header less its forward-mode block is the header without a jacobian
+// (eval untouched); the manifest adds "jacobian" with its method.
+void check_forward_files(const Problem& p, const Header& f) {
+  std::string text = read_text(f.file("jac"));
+  const std::size_t a = text.find("\n// jacobian(in, par, jac) computes"), b = text.find("\n}  // namespace " + f.name);
+  REQUIRE(a != std::string::npos);
+  REQUIRE(b != std::string::npos);
+  CHECK(text.find("namespace fwd {", a) < b);
+  text.erase(a, b - a);
+  const std::size_t at = text.find(" --forward-jacobian\n");
+  REQUIRE(at != std::string::npos);
+  CHECK(text.erase(at, std::strlen(" --forward-jacobian")) == read_text(f.file("plain")));
+  auto m = nlohmann::json::parse(read_text(f.manifest("jac")));
+  REQUIRE(m.contains("jacobian"));
+  const nlohmann::json jac = m["jacobian"];
+  m.erase("jacobian");
+  CHECK(m == nlohmann::json::parse(read_text(f.manifest("plain"))));
+  CHECK(jac["method"] == "forward mode");
+  CHECK(jac["rows"].get<std::vector<std::string>>() == p.out_names);
+  CHECK(jac["cols"].get<std::vector<std::string>>() == p.in_names);
+}
+
+void check_forward(const Problem& p, const Header& f, int points) {
+  INFO(p.what << " --forward-jacobian");
+  check_forward_files(p, f);
+  const Header& emitted = p.headers[0];
+  const Pattern pattern = check_files(p, emitted);
+  TempDir build;
+  const Library lib({emitted, f}, build.path);
+  const auto eval = lib.fn<double>(f, "eval"), jacobian = lib.fn<double>(f, "jacobian");
+  const auto eval_e = lib.fn<double>(emitted, "eval"), jacobian_e = lib.fn<double>(emitted, "jacobian");
+  const std::size_t N = p.n_out * p.n_in;
+  std::vector<double> max_ref(N, 0), max_err(N, 0), max_diff(N, 0);
+  long outside = 0, eval_differs = 0;
+  std::mt19937_64 rng(20261224);
+  for (int t = 0; t < points; ++t) {
+    const Point x = p.point(rng);
+    const std::vector<double> J = call(jacobian, x.in, x.par, N), Je = call(jacobian_e, x.in, x.par, N);
+    eval_differs += !same_bits(call(eval, x.in, x.par, p.n_out), call(eval_e, x.in, x.par, p.n_out));
+    const std::vector<cln::cl_F> ref = p.reference(x);
+    for (std::size_t e = 0; e < N; ++e) {
+      REQUIRE(std::isfinite(J[e]));
+      max_ref[e] = std::max(max_ref[e], std::fabs(cln::double_approx(ref[e])));
+      max_err[e] = std::max(max_err[e], cln::double_approx(cln::abs(ref[e] - f50(J[e]))));
+      max_diff[e] = std::max(max_diff[e], std::fabs(J[e] - Je[e]));
+      if (!pattern.count({e / p.n_in, e % p.n_in}) && J[e] != 0) ++outside;
+    }
+  }
+  double worst = 0, worst_diff = 0;
+  for (std::size_t e = 0; e < N; ++e) {
+    worst = std::max(worst, max_ref[e] > 0 ? max_err[e] / max_ref[e] : max_err[e]);
+    worst_diff = std::max(worst_diff, max_ref[e] > 0 ? max_diff[e] / max_ref[e] : max_diff[e]);
+  }
+  std::printf("forward-mode jacobian of %s: at %d points, worst relative error vs CLN-50 %.2e, vs the emitted "
+              "jacobian %.2e\n", p.what.c_str(), points, worst, worst_diff);
+  CHECK(worst <= 1e-12);
+  CHECK(worst_diff <= 1e-12);
+  CHECK(outside == 0);
+  CHECK(eval_differs == 0);
+}
+
 }  // namespace
 
 TEST_CASE("jacobian: n = rho = 3, every variant", "[jacobian]") {
@@ -554,4 +631,15 @@ TEST_CASE("jacobian: Example 6.4 (tfgen sos), every variant", "[jacobian]") {
 TEST_CASE("jacobian: the pendulum (tfgen lmi), C++ and C", "[jacobian]") {
   TempDir gen;
   check_problem(convex_problem("lmi", "pendulum", {kCppD, kCD, kCppF}, gen.path), 50);
+}
+
+TEST_CASE("jacobian: by forward mode, n = rho = 3 and 4, against CLN and the emitted one", "[jacobian]") {
+  for (int n : {3, 4}) {
+    TempDir gen;
+    const Problem p = tf_problem(n, n, DesignKind::Ideal, {kCppD}, gen.path);
+    const Header f = forward_header(n, gen.path);
+    // n = 4: eval's 1170 temporaries are printed in part functions, on duals too.
+    CHECK((read_text(f.file("jac")).find("const double* par, Dual* mid, Dual* out)") != std::string::npos) == (n == 4));
+    check_forward(p, f, 20);
+  }
 }

@@ -58,7 +58,7 @@ struct Args {
   std::string sensitivity, k_text, format = "text";
   bool degrees_only = false, no_leading = false;
   std::string lang = "cpp", scalar = "double", step;
-  bool jacobian = false;
+  bool jacobian = false, forward_jacobian = false;
   std::string sampling_from;
 };
 
@@ -89,6 +89,11 @@ void add_options(CLI::App& app, Args& a) {
   app.add_flag("--jacobian", a.jacobian,
                "also write jacobian(in, par, jac) into the header (C: NAME_jacobian): d out[k] / d in[i]\n"
                "at jac[k * N_IN + i], and its sparsity pattern into the manifest (e.g. --jacobian)");
+  app.add_flag("--forward-jacobian", a.forward_jacobian,
+               "jacobian(in, par, jac) as --jacobian, computed at run time by forward-mode\n"
+               "differentiation of eval (eval's body on dual numbers) instead of emitted\n"
+               "derivative code: compiles several times faster at n = rho >= 4; C++ in double,\n"
+               "ideal design (e.g. --forward-jacobian)");
   app.add_flag("--stats", a.stats, "print generation statistics as one JSON line on stdout, including the\noperation count of u and the update laws alone (e.g. --stats); not with --sensitivity");
   CLI::Option* sensitivity = app.add_option("--sensitivity", a.sensitivity,
                  "analyse the control law's sensitivity to one input (spec section 6): eta1 or\n"
@@ -151,7 +156,13 @@ tfgen::OutputOptions output_options(const CLI::App& app, const Args& a) {
   if (a.step == "euler") output.step = tfgen::StepMethod::Euler;
   else if (a.step == "rk4") output.step = tfgen::StepMethod::RK4;
   else if (given(app, "--step")) throw SpecError("--step '" + a.step + "' is not 'euler' or 'rk4'");
-  output.jacobian = a.jacobian;
+  if (a.jacobian && a.forward_jacobian)
+    throw SpecError("--jacobian and --forward-jacobian contradict: give one (both write jacobian())");
+  output.jacobian = a.jacobian || a.forward_jacobian;
+  if (a.forward_jacobian) output.jacobian_mode = tfgen::JacobianMode::Forward;
+  if (a.forward_jacobian && (output.lang != tfgen::Lang::Cpp || output.scalar != tfgen::Scalar::Double || a.design != "ideal"))
+    throw SpecError("--forward-jacobian is available for the C++ double variant of the ideal design only "
+                    "(--jacobian for the others)");
   return output;
 }
 
@@ -159,7 +170,7 @@ tfgen::OutputOptions output_options(const CLI::App& app, const Args& a) {
 // have no effect, and the analysis is of the ideal design only.
 void check_sensitivity_combination(const CLI::App& app, const Args& a, tfgen::DesignKind kind) {
   if (!given(app, "--sensitivity")) return;
-  for (const char* o : {"--lang", "--scalar", "--step", "--jacobian", "--sampling-from"})
+  for (const char* o : {"--lang", "--scalar", "--step", "--jacobian", "--forward-jacobian", "--sampling-from"})
     if (given(app, o)) throw SpecError(std::string(o) + " applies to the controller, not to --sensitivity");
   if (given(app, "--stats"))
     throw SpecError("--stats and --sensitivity: --stats reports a controller's generation, which --sensitivity does not run");

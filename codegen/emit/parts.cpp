@@ -127,19 +127,19 @@ struct PartPrinter {
   std::string name;  // tfgen_<hash>_part; part c is name + c
 
   std::string function(const Part& part, std::size_t c, std::size_t count) const {
-    const std::string& T = style.type;
+    const std::string &T = style.type, &L = style.local_t();
     std::string reads, unused;
     bool reads_in = false, reads_par = false;
     for (std::uint32_t v : part.uses.vars) {
       const std::string local = local_name(slots.name(v));
       if (slots.is_aux(v))
-        reads += fmt::format("{}const {} {} = mid[{}];  // {}\n", indent, T, local, mid.aux.at(v), slots.name(v));
+        reads += fmt::format("{}const {} {} = mid[{}];  // {}\n", indent, L, local, mid.aux.at(v), slots.name(v));
       else
-        reads += fmt::format("{}const {} {} = {}[{}];  // {}\n", indent, T, local, slots.is_input(v) ? "in" : "par",
+        reads += fmt::format("{}const {} {} = {}[{}];  // {}\n", indent, L, local, slots.is_input(v) ? "in" : "par",
                              slots.slot(v), slots.name(v));
       (slots.is_input(v) ? reads_in : reads_par) |= !slots.is_aux(v);
     }
-    for (std::size_t t : part.imports) reads += fmt::format("{}const {} t{} = mid[{}];\n", indent, T, t, mid.temp.at(t));
+    for (std::size_t t : part.imports) reads += fmt::format("{}const {} t{} = mid[{}];\n", indent, L, t, mid.temp.at(t));
     const bool uses_mid = !part.imports.empty() || !part.exports.empty() ||
                           std::any_of(part.uses.vars.begin(), part.uses.vars.end(), [&](std::uint32_t v) { return slots.is_aux(v); });
     for (const auto& [used, what] : {std::pair{reads_in, "in"}, {reads_par, "par"}, {uses_mid, "mid"}, {part.writes_array, array.c_str()}})
@@ -149,7 +149,7 @@ struct PartPrinter {
     for (std::size_t t : part.exports) body += fmt::format("{}mid[{}] = t{};\n", indent, mid.temp.at(t), t);
     const std::string what = fmt::format("Part {} of {} of the function below.", c + 1, count);
     return fmt::format("{}\n{} void {}{}(const {}* in, const {}* par, {}* mid, {}* {}){} {{\n{}{}{}}}\n",
-                       style.c ? "/* " + what + " */" : "// " + what, style.c ? "static inline" : "inline", name, c, T, T, T, T, array,
+                       style.c ? "/* " + what + " */" : "// " + what, style.c ? "static inline" : "inline", name, c, T, style.par_t(), T, T, array,
                        style.c ? "" : " noexcept", unused, reads, body);
   }
 

@@ -182,13 +182,13 @@ PrintedBody print_body(const Program& program, const Slots& slots, const ScalarS
   for (std::uint32_t v : program.used_vars) {
     if (slots.is_aux(v)) continue;  // computed by the front end's code before the body
     const bool input = slots.is_input(v);
-    b.reads += fmt::format("{}const {} {} = {}[{}];  // {}\n", indent, style.type,
+    b.reads += fmt::format("{}const {} {} = {}[{}];  // {}\n", indent, style.local_t(),
                            local_name(slots.name(v)), input ? "in" : "par", slots.slot(v),
                            slots.name(v));
   }
   std::vector<BodyLine> lines;
   for (std::size_t i = 0; i < program.temps.size(); ++i) {
-    lines.push_back({fmt::format("{}const {} t{} = {};\n", indent, style.type, i, pr.inline_expr(program.temps[i], false)),
+    lines.push_back({fmt::format("{}const {} t{} = {};\n", indent, style.local_t(), i, pr.inline_expr(program.temps[i], false)),
                      program.temps[i], i});
     b.temps += lines.back().text;
   }

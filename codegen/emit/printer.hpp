@@ -16,10 +16,17 @@ struct ScalarStyle {
   std::string math_prefix = "std::";  // the other library functions: std::sin, sin, sinf
   std::string math_suffix;
   bool c = false;  // C99 (static inline functions), else C++ (inline, noexcept)
+  // The forward-mode body (emit/unit.hpp, forward_style): `type` is the dual
+  // type of in, mid and out; par keeps par_type and every local is
+  // local_type ("auto": a double where only parameters enter, a dual where an
+  // input does). Empty: `type`.
+  std::string par_type, local_type;
   static ScalarStyle cpp_double() { return {}; }
-  static ScalarStyle cpp_float() { return {"float", "f", "std::pow", "std::", "", false}; }
-  static ScalarStyle c_double() { return {"double", "", "pow", "", "", true}; }
-  static ScalarStyle c_float() { return {"float", "f", "powf", "", "f", true}; }
+  static ScalarStyle cpp_float() { return {"float", "f", "std::pow", "std::", "", false, "", ""}; }
+  static ScalarStyle c_double() { return {"double", "", "pow", "", "", true, "", ""}; }
+  static ScalarStyle c_float() { return {"float", "f", "powf", "", "f", true, "", ""}; }
+  const std::string& par_t() const { return par_type.empty() ? type : par_type; }
+  const std::string& local_t() const { return local_type.empty() ? type : local_type; }
 
   // The library function of f: "std::sin", "sin" or "sinf"; Fn::Pow is `pow`.
   std::string call(Fn f) const { return f == Fn::Pow ? pow : math_prefix + fn_name(f) + math_suffix; }

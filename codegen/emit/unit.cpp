@@ -32,6 +32,13 @@ ScalarStyle scalar_style(const Variant& variant) {
   return f ? ScalarStyle::cpp_float() : ScalarStyle::cpp_double();
 }
 
+ScalarStyle forward_style() {
+  ScalarStyle s;
+  s.type = "Dual", s.par_type = "double", s.local_type = "auto";
+  s.pow = "pow", s.math_prefix = "";
+  return s;
+}
+
 Ex Unit::input(const std::string& name) {
   if (slots_.in.size() >= Slots::kParamBase) throw std::logic_error("input " + name + ": too many inputs");
   slots_.in.push_back(name);
@@ -49,9 +56,16 @@ void Unit::output(const std::string& name, const Ex& value) {
 }
 
 Emitted emit(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant) {
+  return emit(dag, slots, outputs, variant, false);
+}
+
+Emitted emit(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant, bool forward) {
+  if (forward && (variant.lang != Lang::Cpp || variant.scalar != Scalar::Double))
+    throw std::logic_error("emit: the forward-mode body is C++ in double");
   const Program program = lower(dag, outputs);  // adds sub-product nodes to the DAG
   Emitted e;
   e.body = print_body(program, slots, scalar_style(variant));
+  if (forward) e.forward = print_body(program, slots, forward_style());
   e.scalar = scalar_style(variant).type;
   e.dag_nodes = dag.size();
   e.reachable_nodes = dag.reachable(outputs).size();  // the sub-products are not reachable
@@ -117,6 +131,17 @@ std::map<std::string, std::string> values_jacobian(const Slots& slots, const Emi
       {"jac_reads", j.body.reads},
       {"jac_body", j.body.temps},
       {"jac_outs", j.body.outs},
+  };
+}
+
+std::map<std::string, std::string> values_forward(const Slots& slots, const Emitted& e) {
+  return {
+      {"n_jac", std::to_string(slots.out.size() * slots.in.size())},
+      {"fwd_ops", std::to_string(e.forward.ops.total())},
+      {"fwd_parts", e.forward.parts},
+      {"fwd_reads", e.forward.reads},
+      {"fwd_body", e.forward.temps},
+      {"fwd_outs", e.forward.outs},
   };
 }
 

@@ -12,7 +12,9 @@
 //   const std::string text = render(my_template, values(unit.slots(), e));
 //
 // emit_jacobian() and values_jacobian() do the same for jacobian(in, par,
-// jac), the derivatives of every output with respect to every input.
+// jac), the derivatives of every output with respect to every input;
+// emit(..., forward = true) and values_forward() for jacobian() by
+// forward-mode differentiation of eval (templates/forward.hpp.in).
 #pragma once
 
 #include "emit/dag.hpp"
@@ -38,6 +40,11 @@ struct Variant {
 
 // The scalar type, literal suffix and power function of a variant.
 ScalarStyle scalar_style(const Variant& variant);
+
+// The style of eval's body on dual numbers (C++, double): in, mid and out of
+// type fwd::Dual, par double, locals auto, the library functions unqualified
+// (the fwd namespace declares them for Dual and brings in std's).
+ScalarStyle forward_style();
 
 // Named slots and output expressions on a DAG of its own, built slot by slot.
 class Unit {
@@ -67,12 +74,17 @@ struct Emitted {
   // emit_jacobian only: the (k, i) whose ∂out[k]/∂in[i] is not identically
   // zero in the DAG, row-major; exactly the jac[] entries the body assigns.
   std::vector<std::pair<std::size_t, std::size_t>> nonzeros;
+  // emit(..., forward = true) only: eval's body printed in forward_style().
+  PrintedBody forward;
 };
 
 // Lowers `outputs` (one node per slots.out, in slot order; adds sub-product
 // nodes to `dag`) and prints them in `variant`.
 Emitted emit(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant);
 Emitted emit(Unit& unit, const Variant& variant);
+// The same, and with `forward` (C++ only) the body again, from the same
+// lowering, in forward_style() (Emitted::forward).
+Emitted emit(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant, bool forward);
 
 // The Jacobian of the same outputs with respect to every input slot,
 // J[k][i] = ∂out[k]/∂in[i] (parameters held fixed), by the DAG's memoised
@@ -99,5 +111,13 @@ std::map<std::string, std::string> values(const Slots& slots, const Emitted& emi
 //   jac_reads, jac_body, jac_outs      the printed body of jacobian
 //   jac_parts                          its part functions, before jacobian
 std::map<std::string, std::string> values_jacobian(const Slots& slots, const Emitted& jacobian);
+
+// The template values of jacobian(in, par, jac) by forward mode, from
+// emit(..., forward = true) (templates/forward.hpp.in):
+//   n_jac                              N_OUT · N_IN
+//   fwd_ops                            eval's operation count (on duals)
+//   fwd_reads, fwd_body, fwd_outs      eval's body in forward_style()
+//   fwd_parts                          its part functions, before it
+std::map<std::string, std::string> values_forward(const Slots& slots, const Emitted& emitted);
 
 }  // namespace tfgen

@@ -10,7 +10,8 @@ set(TFGEN_TEMPLATES
   ${PROJECT_SOURCE_DIR}/templates/step.hpp.in
   ${PROJECT_SOURCE_DIR}/templates/step.h.in
   ${PROJECT_SOURCE_DIR}/templates/jacobian.hpp.in
-  ${PROJECT_SOURCE_DIR}/templates/jacobian.h.in)
+  ${PROJECT_SOURCE_DIR}/templates/jacobian.h.in
+  ${PROJECT_SOURCE_DIR}/templates/forward.hpp.in)
 # tfgen_add_controller (cmake/tfgenAddController.cmake) and the install rules
 # (cmake/install.cmake) read the list from here.
 set_property(GLOBAL PROPERTY TFGEN_TEMPLATE_FILES ${TFGEN_TEMPLATES})

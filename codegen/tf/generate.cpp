@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cctype>
+#include <cstdlib>
 #include <optional>
 #include <stdexcept>
 
@@ -44,15 +45,22 @@ std::string render_jacobian(const Design& d, const OutputOptions& opt, const Emi
   return render(template_text(opt.lang == Lang::C ? "jacobian.h.in" : "jacobian.hpp.in"), v);
 }
 
+// jacobian(in, par, jac) by forward mode: eval's body on duals in
+// templates/forward.hpp.in (C++ in double, the ideal design: no function
+// variables).
+std::string render_forward(const Design& d, const Emitted& e) {
+  return render(template_text("forward.hpp.in"), values_forward(d.layout, e));
+}
+
 // NAME.hpp (C: NAME.h): the core's eval body in the controller template, and
-// jacobian() when there is `j` (--jacobian).
-std::string render_header(const Design& d, const OutputOptions& opt, const Emitted& e, const Emitted* j) {
+// jacobian() when there is `j` (--jacobian) or `forward` (by forward mode).
+std::string render_header(const Design& d, const OutputOptions& opt, const Emitted& e, const Emitted* j, bool forward) {
   const Spec& spec = d.spec;
   const Layout& L = d.layout;
   const bool c = opt.lang == Lang::C;
   std::map<std::string, std::string> v = values(L, e);
   v["reads"] += c ? d.aux_code_c : d.aux_code;
-  v["jacobian"] = j ? render_jacobian(d, opt, *j) : "";
+  v["jacobian"] = forward ? render_forward(d, e) : j ? render_jacobian(d, opt, *j) : "";
   v.insert({
       {"name", spec.name},
       {"version", TFGEN_VERSION},
@@ -68,9 +76,16 @@ std::string render_header(const Design& d, const OutputOptions& opt, const Emitt
   return render(template_text(c ? "controller.h.in" : "controller.hpp.in"), v);
 }
 
+// The manifest's "jacobian" of a jacobian() by forward mode: every entry is
+// assigned (no sparsity pattern), "ops" those of eval's body on duals.
+nlohmann::ordered_json forward_json(const Slots& slots, const Emitted& e) {
+  return {{"rows", slots.out}, {"cols", slots.in}, {"method", "forward mode"}, {"ops", e.forward.ops.total()}};
+}
+
 // NAME.json (spec section 7): the core's slots and statistics, and θ; the
-// Jacobian's sparsity pattern when there is `j` (--jacobian).
-std::string render_manifest(const Design& d, const Emitted& e, const Emitted* j) {
+// Jacobian's sparsity pattern when there is `j` (--jacobian), its method
+// with `forward`.
+std::string render_manifest(const Design& d, const Emitted& e, const Emitted* j, bool forward) {
   const Spec& spec = d.spec;
   const Layout& L = d.layout;
   using nlohmann::ordered_json;
@@ -94,7 +109,9 @@ std::string render_manifest(const Design& d, const Emitted& e, const Emitted* j)
       {"q", std::to_string(L.q)},
       {"design", dump(design_name(spec))},
       {"theta", dump(theta)},
-      {"jacobian", j ? ",\n  \"jacobian\": " + dump(jacobian_json(L, *j)) : ""},
+      {"jacobian", forward ? ",\n  \"jacobian\": " + dump(forward_json(L, e))
+                   : j     ? ",\n  \"jacobian\": " + dump(jacobian_json(L, *j))
+                           : ""},
   });
   return render(template_text("manifest.json.in"), v);
 }
@@ -116,8 +133,13 @@ std::string canonical_command(const Spec& spec, const OutputOptions& opt, bool w
   if (opt.scalar == Scalar::Float) cmd += " --scalar float";
   if (with_step && opt.step != StepMethod::None) cmd += opt.step == StepMethod::Euler ? " --step euler" : " --step rk4";
   if (with_step && opt.sampling) cmd += " --sampling-from " + opt.sampling->source;
-  if (!with_step && opt.jacobian) cmd += " --jacobian";
+  if (!with_step && opt.jacobian) cmd += opt.jacobian_mode == JacobianMode::Forward ? " --forward-jacobian" : " --jacobian";
   return cmd;
+}
+
+std::size_t forward_above_temps() {
+  const char* v = std::getenv("TFGEN_FORWARD_ABOVE");
+  return v && *v ? static_cast<std::size_t>(std::strtoull(v, nullptr, 10)) : kForwardAboveTemps;
 }
 
 Generated generate(const Spec& spec, const OutputOptions& opt) { return generate(*derive(spec), opt); }
@@ -130,10 +152,23 @@ Generated generate(const Design& d, const OutputOptions& opt) {
     throw SpecError("--scalar float is not available for --design robust yet");
   if (opt.mex && (opt.lang != Lang::C || opt.scalar != Scalar::Double))
     throw std::logic_error("--lang mex is the C variant in double");
-  const Emitted e = emit(*d.dag, d.layout, d.out, opt);  // adds sub-product nodes to the DAG
-  std::optional<Emitted> j;  // after eval's: its code stays as without --jacobian
-  if (opt.jacobian) j = emit_jacobian(*d.dag, d.layout, d.out, opt);
   const bool c = opt.lang == Lang::C;
+  // Forward mode needs C++ operators on duals and no function variables.
+  const bool forward_possible = !c && opt.scalar == Scalar::Double && d.aux_code.empty();
+  if (opt.jacobian && opt.jacobian_mode == JacobianMode::Forward && !forward_possible)
+    throw SpecError("--forward-jacobian is available for the C++ double variant of the ideal design only "
+                    "(--jacobian for the others)");
+  const bool may_forward = opt.jacobian && opt.jacobian_mode != JacobianMode::Emitted && forward_possible;
+  const Emitted e = emit(*d.dag, d.layout, d.out, opt, may_forward);  // adds sub-product nodes to the DAG
+  OutputOptions used = opt;  // the Jacobian's method decided (Auto: by eval's size)
+  if (may_forward)
+    used.jacobian_mode = opt.jacobian_mode == JacobianMode::Forward || e.body.temp_count > forward_above_temps()
+                             ? JacobianMode::Forward
+                             : JacobianMode::Emitted;
+  const bool forward = opt.jacobian && used.jacobian_mode == JacobianMode::Forward;
+  if (!forward) used.jacobian_mode = JacobianMode::Emitted;
+  std::optional<Emitted> j;  // after eval's: its code stays as without --jacobian
+  if (opt.jacobian && !forward) j = emit_jacobian(*d.dag, d.layout, d.out, opt);
 
   Generated g;
   g.header_file = spec.name + (c ? ".h" : ".hpp");
@@ -143,12 +178,14 @@ Generated generate(const Design& d, const OutputOptions& opt) {
   g.temps = e.body.temp_count;
   g.ops = e.body.ops;
   if (j) g.jacobian_ops = j->body.ops, g.jacobian_nonzeros = j->nonzeros.size();
-  g.header = render_header(d, opt, e, j ? &*j : nullptr);
+  if (forward) g.jacobian_ops = e.forward.ops, g.jacobian_nonzeros = d.layout.in.size() * d.layout.out.size();
+  g.forward_jacobian = forward;
+  g.header = render_header(d, used, e, j ? &*j : nullptr, forward);
   if (opt.step != StepMethod::None) {
     g.step_file = spec.name + (c ? "_step.h" : "_step.hpp");
     g.step = render_step(d, opt);
   }
-  g.manifest = render_manifest(d, e, j ? &*j : nullptr);
+  g.manifest = render_manifest(d, e, j ? &*j : nullptr, forward);
   if (opt.mex)
     g.mex = mex_files({spec.name, g.header_file, std::string("tfgen ") + TFGEN_VERSION, canonical_command(spec, opt, false)},
                       d.layout);

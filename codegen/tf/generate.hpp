@@ -20,12 +20,23 @@ namespace tfgen {
 // contract of spec section 7.
 enum class StepMethod { None, Euler, RK4 };
 
+// How jacobian() computes its entries: the emitted derivative code, or
+// forward-mode differentiation of eval at run time (templates/forward.hpp.in,
+// C++ in double), or Auto: forward when eval has more than
+// kForwardAboveTemps temporaries, where the emitted Jacobian costs more to
+// compile than it saves (docs/benchmarks.md). $TFGEN_FORWARD_ABOVE=N (for
+// tests and benchmarks, bench/compile.sh) moves that bound to N.
+enum class JacobianMode { Emitted, Forward, Auto };
+constexpr std::size_t kForwardAboveTemps = 500;
+std::size_t forward_above_temps();
+
 struct OutputOptions : Variant {
   // Not None: also write NAME_step.hpp (C: NAME_step.h) with the State,
   // init, step_euler, step_rk4 and step (= the method given).
   StepMethod step = StepMethod::None;
   // Also jacobian(in, par, jac) in the header and "jacobian" in the manifest.
   bool jacobian = false;
+  JacobianMode jacobian_mode = JacobianMode::Emitted;
   // The sampling limits of a tfsim run for the step file's banner
   // (--sampling-from; tf/sampling_from.hpp), or none.
   std::optional<SamplingLimits> sampling;
@@ -43,7 +54,8 @@ struct Generated {
   std::size_t reachable_nodes = 0;         // nodes the outputs use
   std::size_t temps = 0;
   OpCount ops;
-  OpCount jacobian_ops;                    // zero unless OutputOptions::jacobian
+  OpCount jacobian_ops;                    // zero unless OutputOptions::jacobian (by forward mode: eval's on duals)
+  bool forward_jacobian = false;           // jacobian() by forward mode
   std::size_t jacobian_nonzeros = 0;
 };
 

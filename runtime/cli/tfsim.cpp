@@ -120,6 +120,7 @@ ControllerSource controller_source(const Args& a, Generation& gen) {
   }
   tfgen::OutputOptions opt;
   opt.jacobian = true;  // the exact Jacobian: poles, sampling limits, Rosenbrock (docs/runtime.md)
+  opt.jacobian_mode = tfgen::JacobianMode::Auto;  // by forward mode for a large eval: compiles in seconds
   gen.files = tfgen::generate(*gen.spec, opt);
   const std::string header = (fs::path(a.out) / "controller" / gen.files->header_file).string();
   return source_from_manifest(header, json::parse(gen.files->manifest));
