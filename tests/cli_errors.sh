@@ -65,7 +65,7 @@ expect_error "--lang mex and --scalar float contradict" --n 4 --rho 2 --design r
 # --forward-jacobian: the C++ double variant of the ideal design, not with --jacobian.
 expect_error "--jacobian and --forward-jacobian contradict" --n 3 --rho 3 --jacobian --forward-jacobian
 for bad in "--lang c" "--lang mex" "--scalar float" "--design robust"; do
-  expect_error "--forward-jacobian is available for the C++ double variant" --n 3 --rho 3 --forward-jacobian $bad
+  expect_error "--forward-jacobian is available for the C\\+\\+ double variant" --n 3 --rho 3 --forward-jacobian $bad
 done
 expect_error "--lang applies to the controller, not to --sensitivity" --n 3 --rho 3 --sensitivity eta1 --lang mex
 # One rule for options (issue 10): an option without effect names the option

@@ -15,8 +15,8 @@
 //   - C double = C++ double and C float = C++ float bit for bit; float within
 //     1e-5 of double, normwise per output, max_i |Jf − J| ≤ 1e-5 (1 + max_i |J|);
 // and the header and manifest with --jacobian are those without it, plus the
-// jacobian (eval untouched). --forward-jacobian (n = ρ = 3, and 4 whose eval
-// is printed in part functions): the same CLN bound, exactly 0 outside the
+// jacobian (eval untouched). --forward-jacobian (n = ρ = 3, and 4 with its
+// bodies in part functions): the same CLN bound, exactly 0 outside the
 // emitted pattern, within 1e-12 of the emitted jacobian, eval bit for bit.
 #include "robust_support.hpp"
 
@@ -534,12 +534,13 @@ void check_problem(const Problem& p, int points) {
 // ---- By forward mode (--forward-jacobian) -------------------------------------
 
 // tfgen --n N --rho N --forward-jacobian into dir/jac, and without into
-// dir/plain, named fwd_ID.
-Header forward_header(int n, const fs::path& root) {
+// dir/plain, named fwd_ID; `part_lines` > 0: bodies of more than that many
+// assignments in part functions of that many (TFGEN_PART_LINES).
+Header forward_header(int n, int part_lines, const fs::path& root) {
   const std::string id = "fwd_n" + std::to_string(n);
   Header h{kCppD, id, root / id, id};
-  const std::string command = std::string(TFGEN_TFGEN) + " --n " + std::to_string(n) + " --rho " + std::to_string(n) +
-                              " --name " + id;
+  const std::string command = (part_lines > 0 ? "TFGEN_PART_LINES=" + std::to_string(part_lines) + " " : std::string()) +
+                              TFGEN_TFGEN + " --n " + std::to_string(n) + " --rho " + std::to_string(n) + " --name " + id;
   run(command + " --forward-jacobian --out " + (h.dir / "jac").string() + " > /dev/null");
   run(command + " --out " + (h.dir / "plain").string() + " > /dev/null");
   return h;
@@ -637,8 +638,8 @@ TEST_CASE("jacobian: by forward mode, n = rho = 3 and 4, against CLN and the emi
   for (int n : {3, 4}) {
     TempDir gen;
     const Problem p = tf_problem(n, n, DesignKind::Ideal, {kCppD}, gen.path);
-    const Header f = forward_header(n, gen.path);
-    // n = 4: eval's 1170 temporaries are printed in part functions, on duals too.
+    // n = 4 in part functions of 200 (its eval, 947 assignments, is one function by default): on duals too.
+    const Header f = forward_header(n, n == 4 ? 200 : 0, gen.path);
     CHECK((read_text(f.file("jac")).find("const double* par, Dual* mid, Dual* out)") != std::string::npos) == (n == 4));
     check_forward(p, f, 20);
   }
