@@ -30,6 +30,11 @@ c++ -std=c++17 -O2 "$root/bench/compile_eval.cpp" -o "$tmp/compile_eval" -ldl
 # The loop of each size: the plant of issue's n = rho = 4 command, extended.
 declare -A plant=([3]="b0=2,a2=1,a1=-1,a0=0.5" [4]="b0=2,a3=1,a2=0,a1=-1,a0=0.5" [5]="b0=2,a4=1,a3=0,a2=0,a1=-1,a0=0.5")
 declare -A k=([3]="3,3,1" [4]="4,6,4,1" [5]="5,10,10,5,1")
+# n = rho = 5 at kappa = 0.5 from theta_hat(0) = 0 leaves the bound on |u|
+# at t = 0.08 s whatever the integrator; kappa = 0.1 from the true theta runs
+# the 5 s.
+declare -A gains=([3]="kappa=0.5" [4]="kappa=0.5" [5]="kappa=0.1")
+declare -A init=([3]="" [4]="" [5]="theta_hat[1]=2,theta_hat[2]=1,theta_hat[3]=0,theta_hat[4]=0,theta_hat[5]=-1,theta_hat[6]=0.5,rho_hat=0.5")
 # label | compiler (empty: tfsim's choice) | TFGEN_PART_LINES (0: one function; empty: the default,
 # parts of 200 for a body of more than 1000 assignments) | TFGEN_FORWARD_ABOVE
 # (0: forward mode always; 1000000000: the emitted Jacobian always; empty: the
@@ -47,19 +52,21 @@ for n in $ns; do
     [[ $label =~ $only ]] || continue
     rm -rf "$tmp/cache" "$tmp/out"
     load=$(cut -d' ' -f1 /proc/loadavg)
-    cxxarg=(); [ -z "$cxx" ] || cxxarg=(--cxx "$cxx")
+    extra=(); [ -z "$cxx" ] || extra=(--cxx "$cxx")
+    [ -z "${init[$n]}" ] || extra+=(--init "${init[$n]}")
     set +e
     TFGEN_PART_LINES=$lines TFGEN_FORWARD_ABOVE=$above timeout "$limit" /usr/bin/time -f "%e %U %S %M" -o "$tmp/time" \
-      "$tfsim" --n "$n" --rho "$n" --plant "${plant[$n]}" --gains kappa=0.5 --k "${k[$n]}" --t-end 5 \
-      "${cxxarg[@]}" --cache "$tmp/cache" --out "$tmp/out" --quiet >/dev/null 2>"$tmp/err"
+      "$tfsim" --n "$n" --rho "$n" --plant "${plant[$n]}" --gains "${gains[$n]}" --k "${k[$n]}" --t-end 5 \
+      "${extra[@]}" --cache "$tmp/cache" --out "$tmp/out" --quiet >/dev/null 2>"$tmp/err"
     rc=$?
     set -e
-    if [ $rc -ne 0 ] || [ ! -s "$tmp/time" ]; then
+    # Exit 1 with a summary is a finished run whose verdict is not OK (a bound).
+    if { [ $rc -ne 0 ] && { [ $rc -ne 1 ] || [ ! -s "$tmp/out/summary.json" ]; }; } || [ ! -s "$tmp/time" ]; then
       why="> $limit"; [ $rc -eq 124 ] || why="failed (exit $rc: $(head -c 80 "$tmp/err"))"
       echo "| $n | $label | $why | — | — | — | — | — | $load |"
       continue
     fi
-    read -r wall user sys rss <"$tmp/time"
+    read -r wall user sys rss < <(tail -1 "$tmp/time")  # after "Command exited with non-zero status 1"
     compile=$(grep -m1 '"compile_seconds": ' "$tmp/out/summary.json" | sed -E 's/.*": ([^,]*),?$/\1/')
     read -r e j < <("$tmp/compile_eval" "$(find "$tmp/cache" -name '*.so' | head -1)" 100)
     printf '| %s | %s | %.1f | %.1f | %.1f | %d | %s | %s | %s |\n' "$n" "$label" "$wall" "$(echo "$user + $sys" | bc)" \

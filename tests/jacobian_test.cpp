@@ -25,6 +25,7 @@
 #include "emit/from_ginac.hpp"
 #include "emit/unit.hpp"
 #include "tf/design.hpp"
+#include "tf/generate.hpp"
 #include "tf/layout.hpp"
 
 #include <catch2/catch.hpp>
@@ -643,4 +644,20 @@ TEST_CASE("jacobian: by forward mode, n = rho = 3 and 4, against CLN and the emi
     CHECK((read_text(f.file("jac")).find("const double* par, Dual* mid, Dual* out)") != std::string::npos) == (n == 4));
     check_forward(p, f, 20);
   }
+}
+
+TEST_CASE("jacobian: tfsim's Auto takes forward mode above 500 temporaries of eval", "[jacobian]") {
+  OutputOptions opt;
+  opt.jacobian = true, opt.jacobian_mode = JacobianMode::Auto;
+  const Generated g3 = tfgen::generate(make_spec(3, 3, "", DesignKind::Ideal, ""), opt);
+  const Generated g4 = tfgen::generate(make_spec(4, 4, "", DesignKind::Ideal, ""), opt);
+  CHECK(g3.temps <= kForwardAboveTemps);
+  CHECK(g4.temps > kForwardAboveTemps);
+  CHECK(!g3.forward_jacobian);
+  CHECK(g3.header.find("namespace fwd {") == std::string::npos);
+  CHECK(g3.header.find("Regenerate: tfgen --n 3 --rho 3 --jacobian\n") != std::string::npos);
+  CHECK(g4.forward_jacobian);
+  CHECK(g4.header.find("namespace fwd {") != std::string::npos);
+  CHECK(g4.header.find("Regenerate: tfgen --n 4 --rho 4 --forward-jacobian\n") != std::string::npos);
+  CHECK(nlohmann::json::parse(g4.manifest)["jacobian"]["method"] == "forward mode");
 }
