@@ -127,15 +127,18 @@ bool on_path(const std::string& name) {
 }
 
 // --cxx, $TFGEN_CXX, $CXX; else, for a header whose long bodies the generator
-// cut into part functions, clang++ when it is installed (several times faster
-// than g++ on them), and c++ for the rest (g++ -O2 compiles the sensitivity
-// report's single long function 5x faster than clang++): docs/benchmarks.md.
+// cut into part functions or with a forward-mode jacobian, clang++ when it is
+// installed (several times faster than g++ on them: n = rho = 4 by forward
+// mode 1.1 s against 2.4 s), and c++ for the rest (g++ -O2 compiles the
+// sensitivity report's single long function 5x faster than clang++):
+// docs/benchmarks.md.
 std::string compiler_of(const CompileOptions& opt, const std::string& header_text) {
   if (!opt.cxx.empty()) return opt.cxx;
   for (const char* var : {"TFGEN_CXX", "CXX"})
     if (std::string v = env(var); !v.empty()) return v;
   const bool parts = header_text.find(" mid[") != std::string::npos;  // emit/parts.cpp's array
-  return parts && on_path("clang++") ? "clang++" : "c++";
+  const bool forward = header_text.find("\nnamespace fwd {") != std::string::npos;  // templates/forward.hpp.in
+  return (parts || forward) && on_path("clang++") ? "clang++" : "c++";
 }
 
 // Runs `cxx -std=c++17 FLAGS -fPIC -shared -o TMP.so shim.cpp` in dir without
