@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 # The tests and benchmarks are not configured: their packages come with
 # scripts/setup.sh --tests (scripts/test.sh turns them on).
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTFGEN_BUILD_TESTS=OFF -DTFGEN_BUILD_BENCH=OFF >/dev/null
-cmake --build build -j"$(nproc)" --target tfgen tfsim
+cmake --build build -j"$(nproc)" --target tfgen tfsim tfgen_python  # tfgen_python: import tfgen (docs/python.md)
 out=runs/main
 mkdir -p "$out"
 echo "== generate: tfgen --n 3 --rho 3 --known a0=0 --out $out/ctl"
