@@ -11,6 +11,7 @@
 set -u
 tfgen=$1; tfsim=$2; src=$3
 py=/usr/bin/python3
+export PYTHONPATH="$src/tests${PYTHONPATH:+:$PYTHONPATH}"  # lmi_check.py: the independent side
 ex=$src/examples/convex
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 export TFGEN_CACHE_DIR=${TFGEN_CACHE_DIR:-$tmp/cache}  # the suite's shared cache under CTest
@@ -27,14 +28,11 @@ run() {  # run NAME ARGS...: tfgen lmi ARGS --out $tmp/NAME, exit 0 expected
 if run mg "$ex/pendulum.json" --objective min-gain --decay 1; then
   $py - "$tmp/mg/pendulum.json" <<'PY' && ok "min-gain --decay 1: poles < -1 (numpy), ||K|| < 464" || bad "min-gain pendulum"
 import json, sys, numpy as np
-from fractions import Fraction as Fr
+from lmi_check import K_of, pendulum_AB, h2_norm, hinf_below, hinf_norm
 from scipy.signal import place_poles
 m = json.load(open(sys.argv[1]))
-K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
-# A, B of Example 6.1 (the Jacobians of the file at 0), independently of tfgen
-d = 7/100 - 1/400
-A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
-B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+K = K_of(sys.argv[1])
+A, B = pendulum_AB()  # Example 6.1 at 0, independently of tfgen
 ev = np.linalg.eigvals(A + B @ K)
 nk = np.linalg.norm(K, 2)
 pp = np.linalg.norm(place_poles(A, B, [-1.1, -1.2, -1.3, -1.4]).gain_matrix, 2)
@@ -51,12 +49,10 @@ if run mg5 "$ex/pendulum.json" --decay 5 && grep -q "^objective min-gain: ||K|| 
    grep -q "exact LDL^T: holds" "$tmp/mg5.txt"; then
   $py - "$tmp/mg5/pendulum.json" <<'PY' && ok "min-gain --decay 5: K Q K' <= kappa I, exact, poles < -5 and ||K|| <= sqrt(kappa) (numpy)" || bad "min-gain decay 5"
 import json, sys, numpy as np
-from fractions import Fraction as Fr
+from lmi_check import K_of, pendulum_AB, h2_norm, hinf_below, hinf_norm
 m = json.load(open(sys.argv[1]))
-K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
-d = 7/100 - 1/400
-A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
-B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+K = K_of(sys.argv[1])
+A, B = pendulum_AB()
 ev = np.linalg.eigvals(A + B @ K)
 print("||K|| =", np.linalg.norm(K, 2), "bound", m["design"]["bound"], "poles", ev)
 assert max(ev.real) < -5 and np.linalg.norm(K, 2) <= m["design"]["bound"] * (1 + 1e-9)
@@ -71,13 +67,10 @@ HP=halfplane:1; REG="halfplane:1,disk:1:9,sector:45"
 if run hp "$ex/pendulum.json" --region $HP && run reg "$ex/pendulum.json" --region "$REG"; then
   $py - "$tmp/hp/pendulum.json" "$tmp/reg/pendulum.json" <<'PY' && ok "regions: $REG puts every pole inside, $HP alone does not (numpy)" || bad "regions"
 import json, sys, numpy as np
-from fractions import Fraction as Fr
-d = 7/100 - 1/400
-A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
-B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+from lmi_check import K_of, pendulum_AB, h2_norm, hinf_below, hinf_norm
+A, B = pendulum_AB()
 def poles(f):
-    K = np.array([[float(Fr(v)) for v in row] for row in json.load(open(f))["controller"]["K_exact"]])
-    return np.linalg.eigvals(A + B @ K)
+    return np.linalg.eigvals(A + B @ K_of(f))
 def inside(s):  # Re s < -1, |s + 1| < 9, damping >= cos 45
     return s.real < -1 and abs(s + 1) < 9 and abs(s.imag) < -s.real
 hp, reg = poles(sys.argv[1]), poles(sys.argv[2])
@@ -92,13 +85,10 @@ REG2="halfplane:1,disk:0:20,sector:45"
 if run reg2 "$ex/pendulum.json" --region "$REG2" --objective min-gain; then
   $py - "$tmp/hp/pendulum.json" "$tmp/reg2/pendulum.json" <<'PY' && ok "regions: $REG2 puts every pole inside, $HP alone does not (numpy)" || bad "regions $REG2"
 import json, sys, numpy as np
-from fractions import Fraction as Fr
-d = 7/100 - 1/400
-A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
-B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+from lmi_check import K_of, pendulum_AB, h2_norm, hinf_below, hinf_norm
+A, B = pendulum_AB()
 def poles(f):
-    K = np.array([[float(Fr(v)) for v in row] for row in json.load(open(f))["controller"]["K_exact"]])
-    return np.linalg.eigvals(A + B @ K)
+    return np.linalg.eigvals(A + B @ K_of(f))
 def inside(s): return s.real < -1 and abs(s) < 20 and abs(s.imag) < -s.real
 hp, reg = poles(sys.argv[1]), poles(sys.argv[2])
 print("half-plane:", hp, "region:", reg)
@@ -110,14 +100,14 @@ fi
 if run h2 "$ex/h2_plant.json" --objective h2; then
   $py - "$tmp/h2/h2_plant.json" <<'PY' && ok "h2: the LMI optimum's H2 norm equals the LQR's (SciPy Riccati) to 1e-4" || bad "h2 against LQR"
 import json, sys, numpy as np
-from fractions import Fraction as Fr
+from lmi_check import K_of, pendulum_AB, h2_norm, hinf_below, hinf_norm
 from scipy.linalg import solve_continuous_are, solve_continuous_lyapunov
 m = json.load(open(sys.argv[1]))
 A = np.array([[0, 1, 0], [0, 0, 1], [1, 2, -1.0]]); B = np.array([[0], [0], [1.0]])
 Bw = np.eye(3); C = np.vstack([np.eye(3), np.zeros((1, 3))]); D = np.array([[0], [0], [0], [1.0]])
 X = solve_continuous_are(A, B, C.T @ C, D.T @ D)
 lqr = np.sqrt(np.trace(Bw.T @ X @ Bw))
-K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
+K = K_of(sys.argv[1])
 Acl = A + B @ K; Cz = C + D @ K
 G = solve_continuous_lyapunov(Acl, -Bw @ Bw.T)
 h2 = np.sqrt(np.trace(Cz @ G @ Cz.T))
@@ -131,27 +121,18 @@ fi
 if run hinf "$ex/h2_plant.json" --objective hinf; then
   $py - "$tmp/hinf/h2_plant.json" <<'PY' && ok "hinf: gamma >= ||T_zw||_inf (Hamiltonian bisection in the test), within 1 % of the optimum (Riccati bisection)" || bad "hinf"
 import json, sys, numpy as np
-from fractions import Fraction as Fr
+from lmi_check import K_of, pendulum_AB, h2_norm, hinf_below, hinf_norm
 m = json.load(open(sys.argv[1]))
 A = np.array([[0, 1, 0], [0, 0, 1], [1, 2, -1.0]]); B = np.array([[0], [0], [1.0]])
 Bw = np.eye(3); C = np.vstack([np.eye(3), np.zeros((1, 3))]); D = np.array([[0], [0], [0], [1.0]])
-K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
+K = K_of(sys.argv[1])
 Acl = A + B @ K; Cz = C + D @ K
 assert max(np.linalg.eigvals(Acl).real) < 0
 gamma = m["design"]["bound"]
-# ||T_zw||_inf < g iff the Hamiltonian of the closed loop (D_zw = 0) has no eigenvalue on the imaginary axis
-def below(g):
-    H = np.block([[Acl, Bw @ Bw.T / g**2], [-Cz.T @ Cz, -Acl.T]])
-    return bool(min(abs(np.linalg.eigvals(H).real)) > 1e-9 * max(1, abs(np.linalg.eigvals(H)).max()))
 w = np.concatenate([[0], np.logspace(-4, 4, 20000)])
 sweep = max(np.linalg.svd(Cz @ np.linalg.solve(1j * x * np.eye(3) - Acl, Bw), compute_uv=False)[0] for x in w)
-lo, hi = sweep, 2 * sweep + 1
-while not below(hi): hi *= 2
-for _ in range(100):
-    mid = (lo + hi) / 2
-    lo, hi = (lo, mid) if below(mid) else (mid, hi)
-norm = hi  # the closed loop's norm, from above; the sweep bounds it from below
-assert sweep <= norm * (1 + 1e-9) and below(gamma * (1 + 1e-12)), (sweep, norm, gamma)
+norm = hinf_norm(Acl, Bw, Cz, sweep, 2 * sweep + 1)  # from above; the sweep bounds it from below
+assert sweep <= norm * (1 + 1e-9) and hinf_below(Acl, Bw, Cz, gamma * (1 + 1e-12)), (sweep, norm, gamma)
 # full information: gamma achievable iff A'X + XA + C'C - X(B (D'D)^-1 B' - Bw Bw'/g^2) X = 0 has a stabilising X >= 0
 def achievable(g):
     R = B @ np.linalg.inv(D.T @ D) @ B.T - Bw @ Bw.T / g**2
@@ -176,27 +157,13 @@ fi
 if run ph2 "$ex/pendulum_perf.json" --objective h2 && run phinf "$ex/pendulum_perf.json" --objective hinf; then
   $py - "$tmp/ph2/pendulum_perf.json" "$tmp/phinf/pendulum_perf.json" <<'PY' && ok "pendulum_perf: h2 = LQR (SciPy) to 1e-4, h2 and hinf below the thesis's K's" || bad "pendulum_perf h2/hinf"
 import json, sys, numpy as np
-from fractions import Fraction as Fr
+from lmi_check import K_of, pendulum_AB, h2_norm, hinf_below, hinf_norm
 from scipy.linalg import solve_continuous_are, solve_continuous_lyapunov
-d = 7/100 - 1/400
-A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
-B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+A, B = pendulum_AB()
 Bw = np.eye(4); C = np.vstack([np.eye(4), np.zeros((1, 4))]); D = np.array([[0], [0], [0], [0], [1.0]])
-def K(f): return np.array([[float(Fr(v)) for v in row] for row in json.load(open(f))["controller"]["K_exact"]])
-def h2(k):
-    Acl, Cz = A + B @ k, C + D @ k
-    return np.sqrt(np.trace(Cz @ solve_continuous_lyapunov(Acl, -Bw @ Bw.T) @ Cz.T))
-def hinf(k):
-    Acl, Cz = A + B @ k, C + D @ k
-    def below(g):
-        e = np.linalg.eigvals(np.block([[Acl, Bw @ Bw.T / g**2], [-Cz.T @ Cz, -Acl.T]]))
-        return min(abs(e.real)) > 1e-9 * max(1, abs(e).max())
-    lo, hi = 0.0, 1.0
-    while not below(hi): hi *= 2
-    for _ in range(100):
-        mid = (lo + hi) / 2
-        lo, hi = (lo, mid) if below(mid) else (mid, hi)
-    return hi
+K = K_of
+def h2(k): return h2_norm(A + B @ k, Bw, C + D @ k)
+def hinf(k): return hinf_norm(A + B @ k, Bw, C + D @ k)
 X = solve_continuous_are(A, B, C.T @ C, D.T @ D)
 lqr = np.sqrt(np.trace(Bw.T @ X @ Bw))
 thesis = np.array([[54.33, 67.77, 445.83, 96.79]])
@@ -214,14 +181,10 @@ if run centre "$ex/pendulum_box.json" --decay 0.5 && run robust "$ex/pendulum_bo
   grep -q "^vertex .*fails$" "$tmp/robust.txt" && bad "robust: a vertex fails: $(grep fails "$tmp/robust.txt")"
   $py - "$tmp/centre/pendulum_box.json" "$tmp/robust/pendulum_box.json" <<'PY' && ok "robust: the centre design leaves the box's decay 0.5, the robust one holds on a 9x9 grid (numpy)" || bad "robust"
 import json, sys, numpy as np
-from fractions import Fraction as Fr
-def K(f): return np.array([[float(Fr(v)) for v in row] for row in json.load(open(f))["controller"]["K_exact"]])
-d = 7/100 - 1/400
-def AB(a, b):
-    A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, a*20601/20000/d, 0]])
-    return A, np.array([[0], [b/30/d], [0], [-b/20/d]])
+from lmi_check import K_of, pendulum_AB, h2_norm, hinf_below, hinf_norm
+K = K_of
 def worst(k):
-    return max(max(np.linalg.eigvals(A + B @ k).real) for A, B in (AB(a, b) for a in np.linspace(0.5, 1.5, 9) for b in np.linspace(0.6, 1.4, 9)))
+    return max(max(np.linalg.eigvals(A + B @ k).real) for A, B in (pendulum_AB(a, b) for a in np.linspace(0.5, 1.5, 9) for b in np.linspace(0.6, 1.4, 9)))
 wc, wr = worst(K(sys.argv[1])), worst(K(sys.argv[2]))
 print("largest Re eig on the box: centre design", wc, "robust", wr)
 assert wc > -0.5 and wr < -0.5
@@ -262,13 +225,11 @@ PY
 if run sq "$tmp/sq.json" --robust && grep -q "not affine in p: the vertices are a heuristic): 0 with a pole outside" "$tmp/sq.txt"; then
   $py - "$tmp/sq/pendulum_sq.json" <<'PY' && ok "robust, not affine in p: said so, every pole of a 9x9 grid left of -0.5 (numpy)" || bad "robust not affine"
 import json, sys, numpy as np
-from fractions import Fraction as Fr
+from lmi_check import K_of, pendulum_AB, h2_norm, hinf_below, hinf_norm
 m = json.load(open(sys.argv[1]))
-K = np.array([[float(Fr(v)) for v in row] for row in m["controller"]["K_exact"]])
-d = 7/100 - 1/400
-worst = max(max(np.linalg.eigvals(np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, a*a*20601/20000/d, 0]])
-                                  + np.array([[0], [b/30/d], [0], [-b/20/d]]) @ K).real)
-            for a in np.linspace(0.8, 1.2, 9) for b in np.linspace(0.8, 1.2, 9))
+K = K_of(sys.argv[1])
+worst = max(max(np.linalg.eigvals(A + B @ K).real)
+            for A, B in (pendulum_AB(a * a, b) for a in np.linspace(0.8, 1.2, 9) for b in np.linspace(0.8, 1.2, 9)))
 print("largest Re eig on the box", worst)
 assert worst < -0.5 and m["design"]["affine_in_p"] is False and m["design"]["grid"]["outside"] == 0
 PY
@@ -280,14 +241,12 @@ X0=0.1,-2,0.2,-0.4
 if run ub "$ex/pendulum.json" --decay 0 --umax 3 --x0 $X0; then
   $py - "$tmp/ub/pendulum.json" "$tmp/def/pendulum.json" "$X0" <<'PY' && ok "umax 3: simulated |u| from x0 stays under 3, the unbounded design's does not (SciPy expm)" || bad "umax"
 import json, sys, numpy as np
-from fractions import Fraction as Fr
+from lmi_check import K_of, pendulum_AB, h2_norm, hinf_below, hinf_norm
 from scipy.linalg import expm
-def K(f): return np.array([[float(Fr(v)) for v in row] for row in json.load(open(f))["controller"]["K_exact"]])
+K = K_of
 m = json.load(open(sys.argv[1]))
 x0 = np.array([float(v) for v in sys.argv[3].split(",")])
-d = 7/100 - 1/400
-A = np.array([[0, 1, 0, 0], [0, 0, -981/40000/d, 0], [0, 0, 0, 1], [0, 0, 20601/20000/d, 0]])
-B = np.array([[0], [1/30/d], [0], [-1/20/d]])
+A, B = pendulum_AB()
 def peak(k): return max(abs((k @ expm((A + B @ k) * t) @ x0)[0]) for t in np.linspace(0, 40, 4001))
 ub, free = peak(K(sys.argv[1])), peak(K(sys.argv[2]))
 print("max |u| from x0: bounded design", ub, "(ellipsoid bound", m["design"]["u_peak"], "), unbounded", free)
