@@ -55,10 +55,6 @@ void Unit::output(const std::string& name, const Ex& value) {
   out_.push_back(value.id());
 }
 
-Emitted emit(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant) {
-  return emit(dag, slots, outputs, variant, false);
-}
-
 Emitted emit(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant, bool forward) {
   if (forward && (variant.lang != Lang::Cpp || variant.scalar != Scalar::Double))
     throw std::logic_error("emit: the forward-mode body is C++ in double");

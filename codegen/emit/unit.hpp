@@ -79,12 +79,12 @@ struct Emitted {
 };
 
 // Lowers `outputs` (one node per slots.out, in slot order; adds sub-product
-// nodes to `dag`) and prints them in `variant`.
-Emitted emit(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant);
+// nodes to `dag`) and prints them in `variant`; with `forward` (C++ in double
+// only) the body again, from the same lowering, in forward_style()
+// (Emitted::forward).
+Emitted emit(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant,
+             bool forward = false);
 Emitted emit(Unit& unit, const Variant& variant);
-// The same, and with `forward` (C++ only) the body again, from the same
-// lowering, in forward_style() (Emitted::forward).
-Emitted emit(Dag& dag, const Slots& slots, const std::vector<NodeId>& outputs, const Variant& variant, bool forward);
 
 // The Jacobian of the same outputs with respect to every input slot,
 // J[k][i] = ∂out[k]/∂in[i] (parameters held fixed), by the DAG's memoised

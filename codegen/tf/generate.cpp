@@ -155,13 +155,11 @@ Generated generate(const Design& d, const OutputOptions& opt) {
                     "(--jacobian for the others)");
   const bool may_forward = opt.jacobian && opt.jacobian_mode != JacobianMode::Emitted && forward_possible;
   const Emitted e = emit(*d.dag, d.layout, d.out, opt, may_forward);  // adds sub-product nodes to the DAG
-  OutputOptions used = opt;  // the Jacobian's method decided (Auto: by eval's size)
-  if (may_forward)
-    used.jacobian_mode = opt.jacobian_mode == JacobianMode::Forward || e.body.temp_count > forward_above_temps()
-                             ? JacobianMode::Forward
-                             : JacobianMode::Emitted;
-  const bool forward = opt.jacobian && used.jacobian_mode == JacobianMode::Forward;
-  if (!forward) used.jacobian_mode = JacobianMode::Emitted;
+  // The Jacobian's method decided (Auto: by eval's size).
+  const bool forward =
+      may_forward && (opt.jacobian_mode == JacobianMode::Forward || e.body.temp_count > forward_above_temps());
+  OutputOptions used = opt;
+  used.jacobian_mode = forward ? JacobianMode::Forward : JacobianMode::Emitted;
   std::optional<Emitted> j;  // after eval's: its code stays as without --jacobian
   if (opt.jacobian && !forward) j = emit_jacobian(*d.dag, d.layout, d.out, opt);
 
