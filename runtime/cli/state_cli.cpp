@@ -100,16 +100,17 @@ std::vector<std::tuple<int, double, double>> ranges(const std::string& text, con
 }
 
 // The controller's LMI design (its manifest's "design" object, tfgen lmi):
-// the input bound and whether it was designed over the box's vertices.
+// the input bound, its x0, and whether it was designed over the box's vertices.
 state::LmiDesign lmi_design(const json& man) {
   state::LmiDesign d;
   const json design = man.is_object() ? man.value("design", json::object()) : json::object();
   d.umax = design.value("umax", 0.0);
   d.robust = design.value("robust", false);
+  if (design.contains("x0") && design["x0"].is_array()) d.x0 = design["x0"].get<std::vector<double>>();
   return d;
 }
 
-std::vector<std::vector<double>> initial_states(const Args& a, const convex::Problem& pr, const json& man) {
+std::vector<std::vector<double>> initial_states(const Args& a, const convex::Problem& pr, const state::LmiDesign& design) {
   std::vector<std::vector<double>> x0;
   for (const std::string& group : a.x0)
     for (const std::string& one : split(group, ';')) {
@@ -125,8 +126,7 @@ std::vector<std::vector<double>> initial_states(const Args& a, const convex::Pro
     return x0;
   }
   // else the x0 of an input-bounded LMI design (tfgen lmi --umax U --x0 X)
-  const json design = man.is_object() ? man.value("design", json::object()) : json::object();
-  if (design.contains("x0") && design["x0"].size() == pr.n()) x0.push_back(design["x0"].get<std::vector<double>>());
+  if (design.x0.size() == pr.n()) x0.push_back(design.x0);
   return x0;
 }
 
@@ -413,7 +413,7 @@ int run(const Args& a, const std::string& command, const SweepCommand& sweep, co
     check_header_manifest(a.controller, man, "--controller");
   }
   st.design = lmi_design(man);
-  const auto x0s = initial_states(a, pr, man);
+  const auto x0s = initial_states(a, pr, st.design);
   const auto ps = parameter_values(a, pr, st);
   if (x0s.empty() && a.portrait.empty() && a.basin.empty())
     throw BadInput("give --x0, --portrait or --basin (the problem file has no simulate.x0)");

@@ -44,6 +44,7 @@ struct LmiDesign {
   double umax = 0;      // 0: no input bound
   bool robust = false;  // the runs are the box's vertices (unless --param)
   bool at_vertices = false;  // they are
+  std::vector<double> x0;   // the x0 of an input bound (tfgen lmi --umax U --x0 X), else empty
 };
 
 struct Study {
