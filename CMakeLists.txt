@@ -21,6 +21,7 @@ pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 option(TFGEN_BUILD_TESTS "Build the tests" ON)
 option(TFGEN_BUILD_BENCH "Build the benchmarks" ON)

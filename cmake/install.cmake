@@ -29,7 +29,7 @@ string(STRIP "${TFGEN_TEMPLATE_NAMES}" TFGEN_TEMPLATE_NAMES)
 # simulation core and the tuning-functions loop, with their folders kept
 # (include/tfgen/runtime/sim, .../tfloop), installed only while everything
 # they link is an imported target its config can find.
-set(tfgen_runtime_libs tfgen_sim tfgen_tfloop)
+set(tfgen_runtime_libs tfgen_linalg tfgen_sim tfgen_tfloop)
 set(tfgen_runtime_installable TRUE)
 foreach(target IN LISTS tfgen_runtime_libs)
   get_target_property(links ${target} LINK_LIBRARIES)
@@ -52,7 +52,7 @@ if(tfgen_runtime_installable)
   set_target_properties(tfgen_sim PROPERTIES EXPORT_NAME runtime_sim)
   set_target_properties(tfgen_tfloop PROPERTIES EXPORT_NAME runtime_tfloop)
   set_target_properties(tfgen_runtime PROPERTIES EXPORT_NAME runtime)
-  install(TARGETS tfgen_sim tfgen_tfloop tfgen_runtime EXPORT tfgenRuntimeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(TARGETS tfgen_linalg tfgen_sim tfgen_tfloop tfgen_runtime EXPORT tfgenRuntimeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(EXPORT tfgenRuntimeTargets NAMESPACE tfgen:: DESTINATION ${TFGEN_INSTALL_CMAKEDIR})
 endif()
 

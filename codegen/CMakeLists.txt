@@ -3,6 +3,7 @@
 #   roa/ (tfgen_roa)  →  convex/
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 
+add_subdirectory(linalg)
 add_subdirectory(emit)
 add_subdirectory(tf)
 add_subdirectory(convex)

@@ -20,8 +20,8 @@ if(NOT TFGEN_PYTHON_INSTALL_DIR)
 endif()
 
 include(GNUInstallDirs)
-# The static simulation core goes into a shared object.
-set_target_properties(tfgen_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The static simulation core (and the decompositions it calls) goes into a shared object.
+set_target_properties(tfgen_sim tfgen_linalg PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(pkg_dir ${CMAKE_CURRENT_BINARY_DIR}/tfgen)
 add_library(tfgen_python SHARED native.cpp)

@@ -7,7 +7,6 @@
 # report   the Chapter 5 sensitivity report (uses the tuning-functions front end)
 # building the base-isolated building of Chapter 4
 # cli      tfsim and tfbuild, thin front ends over the libraries
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.70 REQUIRED)
 
 add_subdirectory(sim)

@@ -14,7 +14,6 @@ tfgen_embed_templates(tfgen_convex "convex/templates.hpp" convex_template_text
 set_property(GLOBAL APPEND PROPERTY TFGEN_TEMPLATE_FILES
   ${PROJECT_SOURCE_DIR}/templates/convex.hpp.in ${PROJECT_SOURCE_DIR}/templates/convex.h.in)
 target_include_directories(tfgen_convex PRIVATE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/codegen>)  # version.hpp
-target_link_libraries(tfgen_convex PUBLIC tfgen_emit CLI11::CLI11 PRIVATE sdp lapack blas)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+target_link_libraries(tfgen_convex PUBLIC tfgen_emit CLI11::CLI11 PRIVATE tfgen_linalg sdp lapack blas)
 target_link_libraries(tfgen_convex PUBLIC Eigen3::Eigen)
 target_compile_options(tfgen_convex PRIVATE -Wall -Wextra)

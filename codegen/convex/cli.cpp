@@ -1,5 +1,7 @@
 // tfgen lmi FILE ... | tfgen sos FILE ...: the command line of convex synthesis.
 #include "convex/convex.hpp"
+
+#include "linalg/linalg.hpp"
 #include "convex/emit.hpp"
 #include "convex/lmi.hpp"
 #include "convex/lmi_design.hpp"
@@ -216,7 +218,7 @@ int run_lmi(int argc, char** argv) {
   print_matrix("B =", eig_of(r.lin.B));
   print_matrix("K =", r.K);
   print_matrix("P =", r.P);
-  const Eigen::VectorXcd ev = (eig_of(r.lin.A) + eig_of(r.lin.B) * r.K).eigenvalues();
+  const Eigen::VectorXcd ev = linalg::eigenvalues(eig_of(r.lin.A) + eig_of(r.lin.B) * r.K);
   std::printf("eig(A+BK) = %s\n", poles_text(ev).c_str());
   std::printf("check: max Re eig(A+BK) = %.6g (must be < %s), min eig P = %.6g, "
               "max eig(P(A+BK) + (A+BK)'P + 2 lambda P) = %.6g; exact LDL^T: %s; ||K|| = %.6g%s\n",

@@ -1,5 +1,7 @@
 #include "convex/lmi.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include "convex/convex.hpp"
 
 #include "emit/numbers.hpp"
@@ -189,10 +191,10 @@ ScaledSolve solve_scaled(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, dou
 // Q~^(1/2), its eigenvalues kept above 1e-12 of the largest: the next
 // coordinates make the next Q~ close to a multiple of I.
 Eigen::MatrixXd sqrt_psd(const Eigen::MatrixXd& Q) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es((Q + Q.transpose()) / 2);
-  const double top = std::max(es.eigenvalues().maxCoeff(), 1e-300);
-  const Eigen::VectorXd d = es.eigenvalues().cwiseMax(1e-12 * top).cwiseSqrt() / std::sqrt(top);
-  return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+  const linalg::SymmetricEigen es = linalg::symmetric_eigen((Q + Q.transpose()) / 2);
+  const double top = std::max(es.values.maxCoeff(), 1e-300);
+  const Eigen::VectorXd d = es.values.cwiseMax(1e-12 * top).cwiseSqrt() / std::sqrt(top);
+  return es.vectors * d.asDiagonal() * es.vectors.transpose();
 }
 
 constexpr int kRecentres = 8;
@@ -238,7 +240,7 @@ LmiResult synthesize_lmi(const Problem& pr, const Rational& decay, double gain_b
   r.Q = best.Q, r.L = best.L, r.K = best.K, r.P = best.P;
   r.check = check_lmi(r.lin.A, r.lin.B, r.K, r.P, decay);
   // ||K|| (the largest singular value), checked on K as emitted.
-  r.check.norm_K = Eigen::JacobiSVD<Eigen::MatrixXd>(r.K).singularValues()(0);
+  r.check.norm_K = linalg::largest_singular_value(r.K);
   if (gain_bound > 0 && !(r.check.norm_K <= gain_bound)) {
     r.check.ok = false;
     r.check.why = fmt::format("||K|| = {:.6g} exceeds the bound {}", r.check.norm_K, gain_bound);
@@ -251,10 +253,10 @@ LmiCheck check_lmi(const RatMatrix& Ar, const RatMatrix& Br, const Eigen::Matrix
   LmiCheck c;
   const Eigen::MatrixXd A = to_eigen(Ar), B = to_eigen(Br), Acl = A + B * K;
   const double lambda = cln::double_approx(decay);
-  c.max_real_eig = Acl.eigenvalues().real().maxCoeff();
-  c.min_eig_P = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues().minCoeff();
+  c.max_real_eig = linalg::eigenvalues(Acl).real().maxCoeff();
+  c.min_eig_P = linalg::symmetric_eigenvalues(P).minCoeff();
   const Eigen::MatrixXd lyap = P * Acl + Acl.transpose() * P + 2 * lambda * P;
-  c.max_eig_lyap = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>((lyap + lyap.transpose()) / 2).eigenvalues().maxCoeff();
+  c.max_eig_lyap = linalg::symmetric_eigenvalues((lyap + lyap.transpose()) / 2).maxCoeff();
   // Exactly, with K and P as the doubles they are.
   const RatMatrix Kr = to_rat(K), Pr = to_rat(P), BK = mul(Br, Kr);
   RatMatrix Aclr = Ar;

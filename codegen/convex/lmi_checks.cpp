@@ -4,6 +4,8 @@
 // Hamiltonian's imaginary-axis eigenvalues.
 #include "convex/lmi_design.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include "emit/numbers.hpp"
 
 #include <cln/real.h>
@@ -43,7 +45,7 @@ bool imaginary_eigenvalue(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Bw, c
   const int n = static_cast<int>(A.rows());
   Eigen::MatrixXd H(2 * n, 2 * n);
   H << A, Bw * Bw.transpose() / (g * g), -C.transpose() * C, -A.transpose();
-  const Eigen::VectorXcd ev = H.eigenvalues();
+  const Eigen::VectorXcd ev = linalg::eigenvalues(H);
   for (int i = 0; i < ev.size(); ++i)
     if (std::abs(ev(i).real()) < 1e-9 * (1 + std::abs(ev(i)))) return true;
   return false;
@@ -53,7 +55,7 @@ bool imaginary_eigenvalue(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Bw, c
 
 double hinf_norm(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Bw, const Eigen::MatrixXd& C) {
   // Below: the gain at s = 0; above: doubled until the Hamiltonian has no imaginary eigenvalue.
-  double lo = Eigen::JacobiSVD<Eigen::MatrixXd>(C * A.fullPivLu().solve(Bw)).singularValues()(0), hi = 2 * lo + 1e-12;
+  double lo = linalg::largest_singular_value(C * A.fullPivLu().solve(Bw)), hi = 2 * lo + 1e-12;
   while (imaginary_eigenvalue(A, Bw, C, hi) && hi < 1e300) hi *= 2;
   for (int k = 0; k < 200 && hi - lo > 1e-10 * hi; ++k) {
     const double mid = (lo + hi) / 2;
@@ -72,7 +74,7 @@ Rational certified_decay(const DesignOptions& o) {
 VertexCheck check_vertex(const Plant& pl, const Eigen::MatrixXd& K, const Eigen::MatrixXd& P, const DesignOptions& o) {
   VertexCheck v;
   for (const auto& p : pl.p) v.p.push_back(cln::double_approx(p));
-  v.poles = (eigen_of(pl.lin.A) + eigen_of(pl.lin.B) * K).eigenvalues();
+  v.poles = linalg::eigenvalues(eigen_of(pl.lin.A) + eigen_of(pl.lin.B) * K);
   const double decay = cln::double_approx(o.decay);
   v.in_regions = true;
   for (int i = 0; i < v.poles.size(); ++i) {

@@ -4,6 +4,8 @@
 // (A~ = A/sigma, B~ = B/sigma, Bw~ = Bw/sigma: Q, L and K unchanged).
 #include "convex/lmi_design.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include "convex/convex.hpp"
 #include "convex/lmi_program.hpp"
 #include "emit/numbers.hpp"
@@ -177,7 +179,7 @@ void check_design(const Problem& pr, const DesignOptions& o, DesignResult& r) {
   const MatrixXd &K = r.base.K, &P = r.base.P;
   r.centre = check_vertex({{}, r.base.lin}, K, P, o);
   r.base.check = r.centre.lyap;
-  r.base.check.norm_K = Eigen::JacobiSVD<MatrixXd>(K).singularValues()(0);
+  r.base.check.norm_K = linalg::largest_singular_value(K);
   r.affine = affine_in_p(pr);
   if (pr.q() > 0) {
     for (const auto& p : box_vertices(pr)) r.vertices.push_back(check_vertex(plant_at(pr, p), K, P, o));

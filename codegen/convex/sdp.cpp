@@ -1,6 +1,8 @@
 // Scaling of the SDP data and the child process that runs CSDP.
 #include "convex/sdp.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include "convex/solver_process.hpp"
 #include "emit/numbers.hpp"
 #include "emit/verdict.hpp"
@@ -254,7 +256,7 @@ SdpSolution solve_unconstrained(const Sdp& t) {
     Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
     for (const auto& e : t.C)
       if (e.block == static_cast<int>(b)) C(e.i, e.j) = C(e.j, e.i) = e.v;
-    if (n > 0) bounded = bounded && Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(C).eigenvalues().maxCoeff() <= 0;
+    if (n > 0) bounded = bounded && linalg::symmetric_eigenvalues(C).maxCoeff() <= 0;
     const bool diag = t.blocks[b].diag;
     std::vector<double> X(diag ? n : n * n, 0.0), Z = X;
     for (int i = 0; i < n; ++i)

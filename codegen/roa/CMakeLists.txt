@@ -7,5 +7,5 @@ add_library(tfgen_roa STATIC program.cpp closed_loop.cpp lyapunov.cpp level.cpp 
 tfgen_embed_templates(tfgen_roa "roa/templates.hpp" roa_template_text ${TFGEN_ROA_TEMPLATES})
 set_property(GLOBAL APPEND PROPERTY TFGEN_TEMPLATE_FILES ${TFGEN_ROA_TEMPLATES})
 target_include_directories(tfgen_roa PRIVATE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/codegen>)  # version.hpp
-target_link_libraries(tfgen_roa PUBLIC tfgen_convex)
+target_link_libraries(tfgen_roa PUBLIC tfgen_convex PRIVATE tfgen_linalg)
 target_compile_options(tfgen_roa PRIVATE -Wall -Wextra)

@@ -1,5 +1,7 @@
 #include "roa/area.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include <Eigen/Dense>
 #include <cln/real.h>
 
@@ -53,7 +55,7 @@ SetSize set_size(const ClosedLoop& cl, const GiNaC::ex& V, const Rational& gamma
     Eigen::MatrixXd E(P.size(), P.size());
     for (std::size_t i = 0; i < P.size(); ++i)
       for (std::size_t j = 0; j < P.size(); ++j) E(i, j) = cln::double_approx(P[i][j]);
-    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(E).eigenvalues();
+    const Eigen::VectorXd ev = linalg::symmetric_eigenvalues(E);
     for (int i = ev.size() - 1; i >= 0; --i) out.semi_axes.push_back(std::sqrt(g / ev(i)));
     if (P.size() == 2) out.area = M_PI * g / std::sqrt(E.determinant()), out.how = "exact: pi gamma / sqrt(det P)";
     return out;

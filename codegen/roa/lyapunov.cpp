@@ -2,6 +2,8 @@
 // and the degrees the programs need.
 #include "roa/closed_loop.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include "convex/ldl.hpp"
 #include "emit/numbers.hpp"
 
@@ -39,7 +41,7 @@ std::string unstable_eigenvalue(const RatMatrix& A) {
   Eigen::MatrixXd E(A.size(), A.size());
   for (std::size_t i = 0; i < A.size(); ++i)
     for (std::size_t j = 0; j < A.size(); ++j) E(i, j) = cln::double_approx(A[i][j]);
-  const Eigen::VectorXcd ev = E.eigenvalues();
+  const Eigen::VectorXcd ev = linalg::eigenvalues(E);
   for (int i = 0; i < ev.size(); ++i)
     if (ev(i).real() >= -1e-12) return fmt::format("{:.6g}{:+.6g}i", ev(i).real(), ev(i).imag());
   return "on the imaginary axis or right of it";

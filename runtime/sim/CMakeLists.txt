@@ -12,6 +12,6 @@ add_library(tfgen_sim STATIC
   shard.cpp)       # --shard I/N and the shard files merge reads (docs/scale-out.md)
 target_include_directories(tfgen_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/runtime>)
 target_link_libraries(tfgen_sim PUBLIC Eigen3::Eigen Boost::headers fmt::fmt nlohmann_json::nlohmann_json
-  ${CMAKE_DL_LIBS})
+  ${CMAKE_DL_LIBS} PRIVATE tfgen_linalg)
 target_compile_options(tfgen_sim PRIVATE -Wall -Wextra)
 target_compile_definitions(tfgen_sim PRIVATE TFGEN_VERSION="${PROJECT_VERSION}")

@@ -1,5 +1,7 @@
 #include "sim/integrate.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include <Eigen/Dense>
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/stepper/rosenbrock4.hpp>
@@ -157,7 +159,7 @@ double spectral_radius(const IntegratorOptions& opt, const State& x, double t) {
   State dfdt(x.size());
   opt.jacobian(x.data(), t, J.data(), dfdt.data());
   if (!J.allFinite()) return 0;
-  return Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues().cwiseAbs().maxCoeff();
+  return linalg::eigenvalues(J).cwiseAbs().maxCoeff();
 }
 
 // Auto's test: Dormand–Prince is held by stability when h |λ|max stays near

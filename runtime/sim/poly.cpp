@@ -1,5 +1,7 @@
 #include "sim/poly.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include <Eigen/Dense>
 
 #include <stdexcept>
@@ -20,7 +22,7 @@ std::vector<std::complex<double>> poly_roots(const Poly& p) {
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(d, d);
   for (int j = 0; j < d; ++j) C(0, j) = -p[j + 1] / p[0];
   for (int i = 1; i < d; ++i) C(i, i - 1) = 1.0;
-  const Eigen::VectorXcd ev = C.eigenvalues();
+  const Eigen::VectorXcd ev = linalg::eigenvalues(C);
   return {ev.data(), ev.data() + d};
 }
 

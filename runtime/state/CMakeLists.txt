@@ -13,5 +13,5 @@ add_library(tfgen_state STATIC
   study.cpp      # summary.json
   report.cpp     # report.md
   figures.cpp)   # figures.gp and its PNGs
-target_link_libraries(tfgen_state PUBLIC tfgen_sim)
+target_link_libraries(tfgen_state PUBLIC tfgen_sim PRIVATE tfgen_linalg)
 target_compile_options(tfgen_state PRIVATE -Wall -Wextra)

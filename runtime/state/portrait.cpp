@@ -1,5 +1,7 @@
 #include "state/portrait.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include "state/run.hpp"
 
 #include <Eigen/Dense>
@@ -98,8 +100,8 @@ std::vector<Equilibrium> equilibria(const System& sys, const std::vector<double>
   for (const Vec& x : found) {
     Equilibrium e;
     e.x.assign(x.data(), x.data() + x.size());
-    const Eigen::EigenSolver<Mat> es(jacobian(sys, p, x), false);
-    for (Eigen::Index k = 0; k < n; ++k) e.eigenvalues.push_back(es.eigenvalues()[k]);
+    const Eigen::VectorXcd ev = linalg::eigenvalues(jacobian(sys, p, x));
+    for (Eigen::Index k = 0; k < n; ++k) e.eigenvalues.push_back(ev[k]);
     std::sort(e.eigenvalues.begin(), e.eigenvalues.end(),
               [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
     e.type = type_of(e.eigenvalues);

@@ -1,5 +1,7 @@
 #include "tfloop/poles.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
@@ -19,8 +21,8 @@ Poles closed_loop_poles(ClosedLoop& loop, const double* s, double t) {
     for (int j = 0; j < M; ++j) A(i, j) = J[static_cast<std::size_t>(i * N + j)];
   Poles p;
   if (!A.allFinite()) return p;
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
-  for (int i = 0; i < M; ++i) p.push_back(es.eigenvalues()[i]);
+  const Eigen::VectorXcd ev = linalg::eigenvalues(A);
+  for (int i = 0; i < M; ++i) p.push_back(ev[i]);
   std::sort(p.begin(), p.end(), [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
   return p;
 }

@@ -1,5 +1,7 @@
 #include "tfloop/record.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -94,7 +96,7 @@ void RunStats::add_step(const ClosedLoop& loop, const double* s, const Signals& 
 std::vector<Bound> RunStats::bounds(const ClosedLoop& loop) const {
   const Gains& G = loop.gains();
   const double c0 = G.c.minCoeff();
-  const double lmax_Gamma = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G.Gamma).eigenvalues().maxCoeff();
+  const double lmax_Gamma = linalg::symmetric_eigenvalues(G.Gamma).maxCoeff();
   const double d0 = 1.0 / (1.0 / G.d.array()).sum();  // 1/d_0 = Σ 1/d_i
   // (2.126), in the a-posteriori form of its proof: from
   //   d/dt ½|z|² ≤ −c_0|z|² + φ²/(4 d_0) + |z||ψ|

@@ -1,5 +1,7 @@
 #include "tfloop/sampling.hpp"
 
+#include "linalg/linalg.hpp"
+
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
@@ -45,7 +47,7 @@ Blocks blocks(ClosedLoop& loop, const double* s, double t) {
   B.By[B.lam_n] -= B.Uy;
   Mat C(n + nc, n + nc);  // x and c are contiguous from x0 = 0
   C = J.block(loop.x0(), loop.x0(), n + nc, n + nc);
-  B.max_re = Eigen::EigenSolver<Mat>(C, false).eigenvalues().real().maxCoeff();
+  B.max_re = linalg::eigenvalues(C).real().maxCoeff();
   return B;
 }
 
@@ -88,7 +90,7 @@ PeriodRadius period_spectral_radius(ClosedLoop& loop, const double* s, double t,
   M.bottomRightCorner(nc, nc) = R + TP * eu * B.Uc.transpose();
   const double cont = std::exp(T * B.max_re);
   if (!M.allFinite()) return {INFINITY, cont};
-  return {Eigen::EigenSolver<Mat>(M, false).eigenvalues().cwiseAbs().maxCoeff(), cont};
+  return {linalg::eigenvalues(M).cwiseAbs().maxCoeff(), cont};
 }
 
 double sampling_limit(ClosedLoop& loop, const std::vector<std::pair<double, std::vector<double>>>& states,
