@@ -1,4 +1,8 @@
 find_package(Catch2 REQUIRED)
+# Catch2's main, compiled once for every test executable (about 16 s of
+# compiler CPU each time it is compiled).
+add_library(tfgen_catch_main OBJECT main_test.cpp)
+target_link_libraries(tfgen_catch_main PUBLIC Catch2::Catch2)
 
 # (id, n, rho, known): the cases every correctness test runs. They cover
 # n = 1, rho = 1, n up to 5, m up to 3 and known coefficients.
@@ -113,7 +117,6 @@ endforeach()
 add_custom_target(test_headers DEPENDS ${gen_headers})
 
 add_executable(tfgen_tests
-  main_test.cpp
   emit_test.cpp
   dag_test.cpp
   eval_test.cpp
@@ -125,7 +128,7 @@ add_executable(tfgen_tests
   jacobian_test.cpp)
 add_dependencies(tfgen_tests test_headers)
 target_include_directories(tfgen_tests PRIVATE ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tfgen_tests PRIVATE tfgen_emit tfgen_tf Catch2::Catch2 ${CMAKE_DL_LIBS})
+target_link_libraries(tfgen_tests PRIVATE tfgen_emit tfgen_tf tfgen_catch_main ${CMAKE_DL_LIBS})
 # sensitivity_test runs the tfgen binary (--format json); func_test compiles
 # emitted code with the project's compilers and dlopens it; jacobian_test
 # does both (tfgen --jacobian, tfgen sos|lmi examples/convex/... --jacobian).
@@ -167,14 +170,14 @@ endif()
 # runtime_compile_test: a header with jacobian() (tfgen --jacobian, here through
 # tfgen_add_controller's JACOBIAN), loaded and linked.
 tfgen_add_controller(rt_jac N 3 RHO 3 KNOWN a0=0 JACOBIAN)
-add_executable(tfgen_runtime_tests main_test.cpp runtime_compile_test.cpp runtime_loop_test.cpp
+add_executable(tfgen_runtime_tests runtime_compile_test.cpp runtime_loop_test.cpp
   runtime_sensitivity_test.cpp ground_motion_test.cpp building_test.cpp building_loop_test.cpp)
 # runtime_sensitivity_test runs the tfsim binary (--report sensitivity).
 add_dependencies(tfgen_runtime_tests test_headers tfsim)
 target_include_directories(tfgen_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/generated ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 # ... and the tfgen binary (the closed form of nu_{1,J}); HighPrecisionLaw is in tfgen_report.
 add_dependencies(tfgen_runtime_tests tfgen)
-target_link_libraries(tfgen_runtime_tests PRIVATE tfgen_runtime tfgen_report tfgen_building_cli rt_jac Catch2::Catch2)
+target_link_libraries(tfgen_runtime_tests PRIVATE tfgen_runtime tfgen_report tfgen_building_cli rt_jac tfgen_catch_main)
 target_compile_definitions(tfgen_runtime_tests PRIVATE
   TFGEN_JACOBIAN_HEADER="$<TARGET_PROPERTY:rt_jac,INTERFACE_TFGEN_HEADER>"
   TFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -209,10 +212,10 @@ add_library(embedded_c_wrappers OBJECT embedded_c_wrappers.c)
 set_target_properties(embedded_c_wrappers PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(embedded_c_wrappers PRIVATE -Wall -Wextra -Wpedantic -Werror)
 target_link_libraries(embedded_c_wrappers PRIVATE emb_c_d emb_c_f emb4_c_d emb2_c_d)
-add_executable(tfgen_embedded_tests main_test.cpp embedded_test.cpp $<TARGET_OBJECTS:embedded_c_wrappers>)
+add_executable(tfgen_embedded_tests embedded_test.cpp $<TARGET_OBJECTS:embedded_c_wrappers>)
 target_include_directories(tfgen_embedded_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tfgen_embedded_tests PRIVATE emb_cpp_d emb_cpp_f emb_c_d emb_c_f emb4_cpp_d emb4_c_d
-  emb2_cpp_d emb2_c_d tfgen_runtime Catch2::Catch2)
+  emb2_cpp_d emb2_c_d tfgen_runtime tfgen_catch_main)
 target_compile_options(tfgen_embedded_tests PRIVATE -Wall -Wextra)
 add_test(NAME embedded COMMAND tfgen_embedded_tests)
 # Strict C99 and C++ compiles of every variant; no symbol but libm's; no libstdc++.
@@ -255,7 +258,7 @@ add_test(NAME convex_verdicts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/convex_verdict
 # a parameter box, the checker against tampered certificates, bad input.
 add_test(NAME roa COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roa.sh $<TARGET_FILE:tfgen> ${PROJECT_SOURCE_DIR})
 add_executable(roa_tests roa_test.cpp)
-target_link_libraries(roa_tests PRIVATE tfgen_roa Catch2::Catch2)
+target_link_libraries(roa_tests PRIVATE tfgen_roa tfgen_catch_main)
 add_test(NAME roa_unit COMMAND roa_tests)
 # The solver layer: retries, the scaled LMI, not established (exit 3), the
 # time limit, the coefficient rule, scratch directories removed on signals.
@@ -323,10 +326,10 @@ set_tests_properties(docs_state_stale PROPERTIES LABELS "docs;slow" TIMEOUT 900)
 # header strict_test compares with the one tfgen writes.
 tfgen_add_controller(strict_cmake PROBLEM ${PROJECT_SOURCE_DIR}/examples/strict/kkk_x1sq.json KIND strict
   STEP rk4 PLANT)
-add_executable(tfgen_strict_tests main_test.cpp strict_test.cpp strict_identity_test.cpp)
+add_executable(tfgen_strict_tests strict_test.cpp strict_identity_test.cpp)
 add_dependencies(tfgen_strict_tests tfgen)
 target_include_directories(tfgen_strict_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tfgen_strict_tests PRIVATE tfgen_strict tfgen_emit strict_cmake Catch2::Catch2 ${CMAKE_DL_LIBS})
+target_link_libraries(tfgen_strict_tests PRIVATE tfgen_strict tfgen_emit strict_cmake tfgen_catch_main ${CMAKE_DL_LIBS})
 target_compile_definitions(tfgen_strict_tests PRIVATE TFGEN_TFGEN="$<TARGET_FILE:tfgen>"
   TFGEN_STRICT_CMAKE_PLANT="$<TARGET_PROPERTY:strict_cmake,INTERFACE_TFGEN_PLANT_HEADER>"
   TFGEN_TEST_CXX="${CMAKE_CXX_COMPILER}" TFGEN_TEST_CC="${CMAKE_C_COMPILER}"
@@ -355,8 +358,8 @@ set_tests_properties(mex PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "CXX=${CMAKE
 # --- the strict-feedback closed loop (issue 15, docs/strict-feedback.md) -----------
 # strict_loop: the reference's derivatives, the loop by hand for n = 1 (V and
 # the identity V(t) - V(0) = -int c z^2 along a run), a broken controller caught.
-add_executable(tfgen_strict_loop_tests main_test.cpp strict_loop_test.cpp)
-target_link_libraries(tfgen_strict_loop_tests PRIVATE tfgen_strict_loop Catch2::Catch2)
+add_executable(tfgen_strict_loop_tests strict_loop_test.cpp)
+target_link_libraries(tfgen_strict_loop_tests PRIVATE tfgen_strict_loop tfgen_catch_main)
 add_test(NAME strict_loop COMMAND tfgen_strict_loop_tests)
 # strict_ref: the design of spec section 2 derived independently in GiNaC (the
 # certainty-equivalence controller with --ce), for strict_run.

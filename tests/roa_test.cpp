@@ -2,7 +2,6 @@
 // default V, the rounding of gamma, the degrees of (R1), the checker on a
 // hand-written certificate of x' = -x (V = x^2, gamma = 1: (R1) with d = 1 is
 // x^2 (x^2 - 1) + lambda (-2 x^2), lambda = -1/2: x^4, z = x^2, G = 1).
-#define CATCH_CONFIG_MAIN
 #include <catch2/catch.hpp>
 
 #include "roa/certificate.hpp"
