@@ -6,8 +6,9 @@
 # degrees 4 and 6, on the examples and on the ring family of
 # bench/roa_family.py for n = 2..6. One run each; a run longer than
 # ROA_BENCH_TIMEOUT seconds (default 300) is stopped and shown as "> T s".
-# ROA_BENCH_RING: the ring sizes (default "2 3 4 5 6"); ROA_BENCH_EXAMPLES=0
-# leaves out the examples' table.
+# ROA_BENCH_RING: the ring sizes (default "2 3 4 5 6"; " " for none);
+# ROA_BENCH_EXAMPLES=0 leaves out the examples' table. A third table runs the
+# V-s iteration with the peer in tfgen's formulation (--form r1, below).
 # Usage: bench/roa.sh [path/to/tfgen]   (prints Markdown)
 set -uo pipefail
 tfgen=${1:-build/codegen/tfgen}
@@ -42,10 +43,13 @@ from fractions import Fraction
 m = re.search(r'(?:γ|gamma) = (-?[0-9./e+]+)', open('$1').read())
 print(f'{float(Fraction(m.group(1))):.6g}' if m else '-')"
 }
+# ratio PEER TFGEN: PEER / TFGEN ("> Nx" when the peer was stopped at the limit)
 ratio() { $py -c "import sys
 a, b = sys.argv[1], sys.argv[2]
 ok = lambda s: s.endswith(' s') and not s.startswith('>')
-print(f'{float(a[:-2]) / float(b[:-2]):.1f}x' if ok(a) and ok(b) else '-')" "$1" "$2"; }
+if ok(a) and ok(b): print(f'{float(a[:-2]) / float(b[:-2]):.1f}x')
+elif a.startswith('> ') and ok(b): print(f'> {float(a[2:-2]) / float(b[:-2]):.1f}x')
+else: print('-')" "$1" "$2"; }
 
 # rounds FILE: the V-s rounds of tfgen roa's line "... N round(s) ..." ("" when none)
 tfgen_rounds() { grep -o '[0-9]* round(s)' "$1" | head -1 | cut -d' ' -f1; }
@@ -61,7 +65,7 @@ row() {
   local extra=()
   case $mode in "degree 4") extra=(--degree 4) ;; "degree 6") extra=(--degree 6) ;; esac
   local pt pg tt="-" tg="-" tr pr st="-" sr="-"
-  pt=$(timed "$tmp/peer.json" $py "$here/roa_peer.py" "$file" "${extra[@]}" "$@")
+  pt=$(timed "$tmp/peer.json" $py "$here/roa_peer.py" "$file" "${extra[@]}" "${peer_extra[@]}" "$@")
   pg=$(peer_gamma "$tmp/peer.json")
   pr=$(peer_rounds "$tmp/peer.json")
   if [ $have_tfgen -eq 1 ]; then
@@ -81,6 +85,7 @@ row() {
   echo "| $name | $mode | $tt | $tg | $pt | $pg | $(ratio "${pt% (*}" "${tt% (*}") | $st | $sr |"
 }
 
+peer_extra=()  # more options of the peer alone (the third table: --form r1)
 table_head() {
   echo "| $1 | V | tfgen roa (rounds) | gamma (tfgen, certified) | peer (rounds) | gamma (peer, float) | peer / tfgen | tfgen, the peer's rounds | peer / tfgen, same rounds |"
   echo "|---|---|---|---|---|---|---|---|---|"
@@ -117,3 +122,21 @@ for n in ${ROA_BENCH_RING:-2 3 4 5 6}; do
   $py "$here/roa_family.py" $n >"$tmp/ring$n.json"
   for mode in "fixed V" "degree 4" "degree 6"; do row "$n" "$mode" "$tmp/ring$n.json"; done
 done
+
+# The V-s iteration with the peer in tfgen's own formulation (roa_peer.py
+# --form r1: (R1) in the V step too, the same multipliers, back-off and
+# stopping rule): the same programs on both sides. ROA_BENCH_SAME_FORM=0
+# leaves it out; ROA_BENCH_RING_R1 its ring sizes (default "2 3 4").
+if [ "${ROA_BENCH_SAME_FORM:-1}" != 0 ]; then
+  echo
+  table_head "problem (peer: --form r1)"
+  peer_extra=(--form r1)
+  for e in vdp three_state; do
+    for mode in "degree 4" "degree 6"; do row "$e" "$mode" "$src/examples/roa/$e.json"; done
+  done
+  for n in ${ROA_BENCH_RING_R1:-2 3 4}; do
+    $py "$here/roa_family.py" $n >"$tmp/ring$n.json"
+    for mode in "degree 4" "degree 6"; do row "ring $n" "$mode" "$tmp/ring$n.json"; done
+  done
+  peer_extra=()
+fi

@@ -25,6 +25,15 @@ two degrees higher).
   larger; with d = 1, (R1) can be below the s-form's level 1 for V of degree
   4 or 6).
 
+- --form r1: the V-s iteration as `tfgen roa` does it (codegen/roa/iterate.cpp),
+  on this peer's programs: (R1) maximised with V fixed and lambda at 0.98 gamma, V scaled to that level;
+  V <- V / gamma; beta maximised in (x'x)^k (q - beta) - mu (1 - V) SOS (k = degree
+  / 2, mu a free polynomial) and mu at 0.98 beta; then V and beta with lambda,
+  mu fixed: (x'x)^d (V - 1) + lambda V' SOS (d one more than the degrees need),
+  the beta constraint, V - eps sum_k (x'x)^k SOS, -(quadratic part of V') - eps
+  x'x SOS; tfgen's stopping rule (two rounds in a row without a relative gain of
+  1e-3, the best iterate kept). The same programs, in SymPy + cvxopt.
+
 The Gram bases are complete (every monomial of the degrees, no Newton
 polytope); the coefficient matching is built from SymPy polynomials.
 Closed loop: the problem file (convex-synthesis.md section 7) without inputs,
@@ -33,7 +42,7 @@ V by default its P, else the quadratic V0 of A'P + PA = -I).
 Parameters are not handled (no Putinar multipliers): exit 2.
 
 Usage: roa_peer.py FILE.json [--controller NAME.json] [--V EXPR] [--d D]
-                   [--degree 2|4|6] [--iterations N] [--shape Q]
+                   [--degree 2|4|6] [--iterations N] [--shape Q] [--form s|r1]
 prints one JSON line {"name", "n", "degree", "d", "gamma", "gamma_sform", "beta",
 "iterations", "solves", "V", "status", "import_s", "setup_s", "solve_s", "total_s"}.
 """
@@ -446,6 +455,150 @@ def iterate(X, F, V0, q, degree, iterations):
     return best, its
 
 
+# --- the V-s iteration in tfgen's formulation (--form r1): (R1) in both steps ---------------------
+EPS_R1 = 1e-7  # tfgen's eps of V - eps sum_k (x'x)^k and -V'_2 - eps x'x
+BACK = 2e-2    # tfgen's back-off: lambda and mu taken at 0.98 of the optimal gamma and beta
+
+
+def neg(p):
+    return {m: -c for m, c in p.items()}
+
+
+def r1_lambda(Vp, Vdp, n, d, gamma):
+    """lambda of (R1) at the fixed level gamma (a feasibility solve), or None."""
+    lam, basis = r1_shape(n, deg(Vp), deg(Vdp), d)
+    pr = Program()
+    ls = pr.free(len(lam))
+    N = norm_power(n, d)
+    terms = [(None, padd(pmul(N, Vp), N, -gamma))] + [(v, pmul({m: 1.0}, Vdp)) for v, m in zip(ls, lam)]
+    t = with_margin(pr, terms, basis)
+    pr.identity(terms, [(pr.gram(basis), {tuple([0] * n): -1.0})])
+    out = pr.solve({t: -1.0})
+    return None if out is None else {m: out[0][v] for v, m in zip(ls, lam)}
+
+
+def with_margin(pr, terms, basis):
+    """as tfgen's interior solves: p - t z'z = z'Qz (Q >= 0), 0 <= t <= 1, t to be maximised;
+    appends -t z'z to the identity's terms and adds t + s = 1 (s >= 0); returns t."""
+    t = pr.free(1)[0]
+    zero = tuple([0] * len(basis[0]))
+    terms.append((t, {tuple(2 * e for e in b): -1.0 for b in basis}))
+    pr.identity([(t, {zero: 1.0}), (None, {zero: -1.0})], [(pr.gram([zero]), {zero: 1.0})])
+    return t
+
+
+def beta_r1(Vp, q, n, degree, beta=None):
+    """(x'x)^k (q - beta) - mu (1 - V) SOS, k = degree / 2, mu free on the monomials of degree
+    2 .. max(2, 2k + 2 - degree): max beta (beta None) or mu at the given beta; (beta, mu) or None."""
+    k = degree // 2
+    mm = monomials(n, 2, max(2, 2 * k + 2 - degree))
+    S, one = norm_power(n, k), {tuple([0] * n): 1.0}
+    pr = Program()
+    mus = pr.free(len(mm))
+    b = None if beta is not None else pr.free(1)[0]
+    terms = [(None, pmul(S, q) if beta is None else padd(pmul(S, q), S, -beta))]
+    terms += [(v, neg(pmul({m: 1.0}, padd(one, Vp, -1.0)))) for v, m in zip(mus, mm)]
+    if b is not None:
+        terms.append((b, neg(S)))
+    basis = monomials(n, 1, max(2 * k + 2, deg(Vp) + 2) // 2)
+    t = with_margin(pr, terms, basis) if b is None else None  # mu at a fixed beta: the interior one
+    pr.identity(terms, [(pr.gram(basis), {tuple([0] * n): -1.0})])
+    out = pr.solve({t: -1.0} if b is None else {b: -1.0})
+    if out is None:
+        return None
+    x = out[0]
+    return (beta if b is None else x[b]), {m: x[v] for v, m in zip(mus, mm)}
+
+
+def vstep_r1(n, degree, d, lam, mu, q, X, F):
+    """lambda, mu fixed: V of the degree and beta, maximising beta, with
+    (x'x)^d (V - 1) + lambda V' SOS, (x'x)^k (q - beta) - mu (1 - V) SOS,
+    V - eps sum_k (x'x)^k SOS, -(quadratic part of V') - eps x'x SOS."""
+    Vm = monomials(n, 2, degree)
+    grads = [vdot(sp.Mul(*[x ** e for x, e in zip(X, m)]), X, F) for m in Vm]
+    k, zero = degree // 2, tuple([0] * n)
+    N, S = norm_power(n, d), norm_power(n, k)
+    pr = Program()
+    vs, beta = pr.free(len(Vm)), pr.free(1)[0]
+    top1 = max(2 * d + degree, deg(lam) + max(deg(g) for g in grads))
+    low1 = min(2 * d, min(sum(m) for m in lam) + 2)  # the lowest degree: no square below it (a zero block)
+    pr.identity([(v, padd(pmul(N, {m: 1.0}), pmul(lam, g))) for v, m, g in zip(vs, Vm, grads)] + [(None, neg(N))],
+                [(pr.gram(monomials(n, low1 // 2, top1 // 2)), {zero: -1.0})])
+    pr.identity([(None, padd(pmul(S, q), mu, -1.0)), (beta, neg(S))] + [(v, pmul(mu, {m: 1.0})) for v, m in zip(vs, Vm)],
+                [(pr.gram(monomials(n, 1, (degree + 2) // 2)), {zero: -1.0})])
+    floor = {}
+    for j in range(1, k + 1):
+        floor = padd(floor, norm_power(n, j), EPS_R1)
+    pr.identity([(v, {m: 1.0}) for v, m in zip(vs, Vm)] + [(None, neg(floor))],
+                [(pr.gram(monomials(n, 1, degree // 2)), {zero: -1.0})])
+    quad = lambda g: {m: c for m, c in g.items() if sum(m) == 2}
+    pr.identity([(v, neg(quad(g))) for v, g in zip(vs, grads)] + [(None, {m: -EPS_R1 * c for m, c in norm_power(n, 1).items()})],
+                [(pr.gram(monomials(n, 1, 1)), {zero: -1.0})])
+    out = pr.solve({beta: -1.0})
+    if out is None:
+        return None
+    x = out[0]
+    return {m: x[v] for v, m in zip(vs, Vm)}, x[beta]
+
+
+def looser(f, *args):
+    """f(*args) again with cvxopt's tolerances at 1e-7 (cvxopt stops short on some (R1) programs at 1e-8)."""
+    keep = {k: solvers.options[k] for k in ("abstol", "reltol", "feastol")}
+    solvers.options.update({k: 1e-7 for k in keep})
+    try:
+        return f(*args)
+    finally:
+        solvers.options.update(keep)
+
+
+def iterate_r1(X, F, V0, q, degree, iterations):
+    """tfgen's V-s iteration (codegen/roa/iterate.cpp) on this peer's programs: each round (R1)
+    maximised with V fixed (d: the default for V0, then one more than the degrees need), lambda at
+    0.98 gamma, V <- V / gamma, beta maximised and mu at 0.98 beta, then the V step; two rounds in
+    a row without a relative gain of 1e-3 stop it; the best iterate is kept. (best, rounds)."""
+    n = len(X)
+    Vt = sum(sp.Mul(*[x ** e for x, e in zip(X, m)]) for m in monomials(n, 2, degree))
+    dT = default_d(degree, deg(vdot(Vt, X, F))) + 1
+    Vp, best, last, stale, rounds = pdict(V0, X), None, None, 0, 0
+    for it in range(iterations):
+        Vdp = vdot(to_expr(Vp, X), X, F)
+        d = default_d(deg(Vp), deg(Vdp)) if it == 0 else dT
+        r = level(Vp, Vdp, n, d) or looser(level, Vp, Vdp, n, d)
+        if r is None and it > 0:
+            r = (1.0, None)  # as tfgen when the solver stalls here: the V step's own level 1, certified by it
+        if r is None or not r[0] > 0:
+            break
+        gamma, lam = r[0], r1_lambda(Vp, Vdp, n, d, r[0] * (1 - BACK))
+        if lam is None and r[1] is None:
+            break
+        if lam is None:
+            gamma, lam = r  # no interior lambda: the optimum's
+        else:
+            gamma *= 1 - BACK  # V at the level the interior lambda certifies
+        Vp = {m: c / gamma for m, c in Vp.items()}  # lambda still holds: V' scales with V
+        b = beta_r1(Vp, q, n, degree)
+        if b is None:
+            break
+        mu = beta_r1(Vp, q, n, degree, b[0] * (1 - BACK))
+        beta, mu = b[0], (mu or b)[1]
+        rounds += 1
+        debug(f"r1 round {it + 1}: gamma {gamma:.6g}, beta {beta:.6g}")
+        if best is None or beta > best[1]:
+            best = (Vp, beta)
+        stale = stale + 1 if last is not None and beta < last * (1 + 1e-3) else 0
+        if stale >= 2:
+            break
+        last = beta
+        if it == 0 and d != dT:
+            lam = pmul(lam, norm_power(n, dT - d))
+        step = vstep_r1(n, degree, dT, lam, mu, q, X, F)
+        if step is None:
+            break
+        big = max(abs(c) for c in step[0].values())
+        Vp = {m: c for m, c in step[0].items() if abs(c) > 1e-7 * big}  # the solver's zeros, as in iterate()
+    return best, rounds
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("problem")
@@ -455,13 +608,15 @@ def main():
     ap.add_argument("--degree", type=int, default=2, choices=[2, 4, 6])
     ap.add_argument("--iterations", type=int, default=10)
     ap.add_argument("--shape", help="q of the V-s iteration (default V0)")
+    ap.add_argument("--form", choices=["s", "r1"], default="s",
+                    help="the V-s iteration: the spec's s-form (default) or tfgen's (R1) form")
     a = ap.parse_args()
     name, X, F = closed_loop(a.problem, a.controller)
     n = len(X)
     V0 = sp.expand(sp.sympify(a.V.replace("^", "**"), locals={str(x): x for x in X})) if a.V else \
         manifest_V(X, a.controller) or lyapunov_V(X, F)
     t1 = time.time()
-    out = {"name": name, "n": n, "degree": a.degree, "status": "ok", "beta": None, "iterations": 0}
+    out = {"name": name, "n": n, "degree": a.degree, "form": a.form, "status": "ok", "beta": None, "iterations": 0}
     if a.degree == 2:
         Vp = pdict(V0, X)
         Vdp = vdot(V0, X, F)
@@ -472,7 +627,7 @@ def main():
             out["status"] = "no level found"
     else:
         q = pdict(sp.sympify(a.shape.replace("^", "**"), locals={str(x): x for x in X}) if a.shape else V0, X)
-        best, its = iterate(X, F, V0, q, a.degree, a.iterations)
+        best, its = (iterate_r1 if a.form == "r1" else iterate)(X, F, V0, q, a.degree, a.iterations)
         out["iterations"] = its
         if best is None:
             out.update({"status": "the iteration found no certified V", "gamma": None, "d": a.d})
