@@ -282,20 +282,23 @@ def r1_shape(n, degV, degVd, d):
     return lam, basis
 
 
-def level(Vp, Vdp, n, d):
-    """max gamma of (R1) for V (dict): (gamma, lambda dict) or None."""
+def level(Vp, Vdp, n, d, at=None):
+    """(R1) for V (dict): max gamma; or, gamma fixed at `at`, the lambda of the largest margin
+    (tfgen's interior solve, --form r1). (gamma, lambda dict) or None."""
     lam, basis = r1_shape(n, deg(Vp), deg(Vdp), d)
     pr = Program()
-    g, ls = pr.free(1)[0], pr.free(len(lam))
+    g = pr.free(1)[0] if at is None else None
+    ls = pr.free(len(lam))
     N = norm_power(n, d)
-    terms = [(None, pmul(N, Vp)), (g, {m: -c for m, c in N.items()})]
+    terms = [(None, pmul(N, Vp)), (g, {m: -c for m, c in N.items()})] if at is None else [(None, padd(pmul(N, Vp), N, -at))]
     terms += [(v, pmul({m: 1.0}, Vdp)) for v, m in zip(ls, lam)]
+    t = None if at is None else with_margin(pr, terms, basis)
     pr.identity(terms, [(pr.gram(basis), {tuple([0] * n): -1.0})])
-    out = pr.solve({g: -1.0})
+    out = pr.solve({g: -1.0} if at is None else {t: -1.0})
     if out is None:
         return None
     x, _ = out
-    return x[0], {m: x[v] for v, m in zip(ls, lam)}
+    return (x[g] if at is None else at), {m: x[v] for v, m in zip(ls, lam)}
 
 
 # --- the V-s iteration ----------------------------------------------------------------------------
@@ -464,19 +467,6 @@ def neg(p):
     return {m: -c for m, c in p.items()}
 
 
-def r1_lambda(Vp, Vdp, n, d, gamma):
-    """lambda of (R1) at the fixed level gamma (a feasibility solve), or None."""
-    lam, basis = r1_shape(n, deg(Vp), deg(Vdp), d)
-    pr = Program()
-    ls = pr.free(len(lam))
-    N = norm_power(n, d)
-    terms = [(None, padd(pmul(N, Vp), N, -gamma))] + [(v, pmul({m: 1.0}, Vdp)) for v, m in zip(ls, lam)]
-    t = with_margin(pr, terms, basis)
-    pr.identity(terms, [(pr.gram(basis), {tuple([0] * n): -1.0})])
-    out = pr.solve({t: -1.0})
-    return None if out is None else {m: out[0][v] for v, m in zip(ls, lam)}
-
-
 def with_margin(pr, terms, basis):
     """as tfgen's interior solves: p - t z'z = z'Qz (Q >= 0), 0 <= t <= 1, t to be maximised;
     appends -t z'z to the identity's terms and adds t + s = 1 (s >= 0); returns t."""
@@ -568,7 +558,8 @@ def iterate_r1(X, F, V0, q, degree, iterations):
             r = (1.0, None)  # as tfgen when the solver stalls here: the V step's own level 1, certified by it
         if r is None or not r[0] > 0:
             break
-        gamma, lam = r[0], r1_lambda(Vp, Vdp, n, d, r[0] * (1 - BACK))
+        inner = level(Vp, Vdp, n, d, at=r[0] * (1 - BACK)) if r[0] > 0 else None
+        gamma, lam = r[0], inner and inner[1]
         if lam is None and r[1] is None:
             break
         if lam is None:
