@@ -1,7 +1,5 @@
 // tfgen lmi FILE ... | tfgen sos FILE ...: the command line of convex synthesis.
 #include "convex/convex.hpp"
-
-#include "linalg/linalg.hpp"
 #include "convex/emit.hpp"
 #include "convex/lmi.hpp"
 #include "convex/lmi_design.hpp"
@@ -10,6 +8,7 @@
 #include "convex/analyze.hpp"
 #include "convex/variant_cli.hpp"
 #include "emit/numbers.hpp"
+#include "linalg/linalg.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cln/real.h>

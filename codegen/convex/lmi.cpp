@@ -1,8 +1,7 @@
 #include "convex/lmi.hpp"
 
-#include "linalg/linalg.hpp"
-
 #include "convex/convex.hpp"
+#include "linalg/linalg.hpp"
 
 #include "emit/numbers.hpp"
 

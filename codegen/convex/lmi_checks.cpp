@@ -4,9 +4,8 @@
 // Hamiltonian's imaginary-axis eigenvalues.
 #include "convex/lmi_design.hpp"
 
-#include "linalg/linalg.hpp"
-
 #include "emit/numbers.hpp"
+#include "linalg/linalg.hpp"
 
 #include <cln/real.h>
 

@@ -4,11 +4,10 @@
 // (A~ = A/sigma, B~ = B/sigma, Bw~ = Bw/sigma: Q, L and K unchanged).
 #include "convex/lmi_design.hpp"
 
-#include "linalg/linalg.hpp"
-
 #include "convex/convex.hpp"
 #include "convex/lmi_program.hpp"
 #include "emit/numbers.hpp"
+#include "linalg/linalg.hpp"
 
 #include <cln/real.h>
 #include <fmt/format.h>

@@ -1,11 +1,10 @@
 // Scaling of the SDP data and the child process that runs CSDP.
 #include "convex/sdp.hpp"
 
-#include "linalg/linalg.hpp"
-
 #include "convex/solver_process.hpp"
 #include "emit/numbers.hpp"
 #include "emit/verdict.hpp"
+#include "linalg/linalg.hpp"
 
 #include <Eigen/Dense>
 #include <fmt/format.h>

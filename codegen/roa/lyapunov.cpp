@@ -2,10 +2,9 @@
 // and the degrees the programs need.
 #include "roa/closed_loop.hpp"
 
-#include "linalg/linalg.hpp"
-
 #include "convex/ldl.hpp"
 #include "emit/numbers.hpp"
+#include "linalg/linalg.hpp"
 
 #include <Eigen/Dense>
 #include <cln/real.h>

@@ -1,7 +1,6 @@
 #include "state/portrait.hpp"
 
 #include "linalg/linalg.hpp"
-
 #include "state/run.hpp"
 
 #include <Eigen/Dense>
