@@ -26,8 +26,8 @@ two degrees higher).
   4 or 6).
 
 - --form r1: the V-s iteration as `tfgen roa` does it (codegen/roa/iterate.cpp),
-  on this peer's programs: (R1) maximised with V fixed and lambda at 0.98 gamma, V scaled to that level;
-  V <- V / gamma; beta maximised in (x'x)^k (q - beta) - mu (1 - V) SOS (k = degree
+  on this peer's programs: (R1) maximised with V fixed, lambda at 0.98 gamma
+  (the largest margin) and V scaled to that level; beta maximised in (x'x)^k (q - beta) - mu (1 - V) SOS (k = degree
   / 2, mu a free polynomial) and mu at 0.98 beta; then V and beta with lambda,
   mu fixed: (x'x)^d (V - 1) + lambda V' SOS (d one more than the degrees need),
   the beta constraint, V - eps sum_k (x'x)^k SOS, -(quadratic part of V') - eps
@@ -345,8 +345,8 @@ def largest_beta(Vp, q, n, degV, X):
     return lo, slack if slack is not None else best
 
 
-def eps_sq(n):
-    return {tuple(2 if k == i else 0 for k in range(n)): EPS for i in range(n)}
+def eps_sq(n, eps=EPS):
+    return {tuple(2 if k == i else 0 for k in range(n)): eps for i in range(n)}
 
 
 def sform(Vp, Vdp, n, gamma):
@@ -522,7 +522,7 @@ def vstep_r1(n, degree, d, lam, mu, q, X, F):
     pr.identity([(v, {m: 1.0}) for v, m in zip(vs, Vm)] + [(None, neg(floor))],
                 [(pr.gram(monomials(n, 1, degree // 2)), {zero: -1.0})])
     quad = lambda g: {m: c for m, c in g.items() if sum(m) == 2}
-    pr.identity([(v, neg(quad(g))) for v, g in zip(vs, grads)] + [(None, {m: -EPS_R1 * c for m, c in norm_power(n, 1).items()})],
+    pr.identity([(v, neg(quad(g))) for v, g in zip(vs, grads)] + [(None, neg(eps_sq(n, EPS_R1)))],
                 [(pr.gram(monomials(n, 1, 1)), {zero: -1.0})])
     out = pr.solve({beta: -1.0})
     if out is None:
@@ -558,14 +558,10 @@ def iterate_r1(X, F, V0, q, degree, iterations):
             r = (1.0, None)  # as tfgen when the solver stalls here: the V step's own level 1, certified by it
         if r is None or not r[0] > 0:
             break
-        inner = level(Vp, Vdp, n, d, at=r[0] * (1 - BACK)) if r[0] > 0 else None
-        gamma, lam = r[0], inner and inner[1]
-        if lam is None and r[1] is None:
+        inner = level(Vp, Vdp, n, d, at=r[0] * (1 - BACK))  # V certified at 0.98 gamma with room
+        if inner is None and r[1] is None:
             break
-        if lam is None:
-            gamma, lam = r  # no interior lambda: the optimum's
-        else:
-            gamma *= 1 - BACK  # V at the level the interior lambda certifies
+        gamma, lam = inner or r  # no interior lambda: the optimum's
         Vp = {m: c / gamma for m, c in Vp.items()}  # lambda still holds: V' scales with V
         b = beta_r1(Vp, q, n, degree)
         if b is None:
